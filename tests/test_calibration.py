@@ -5,12 +5,17 @@ from __future__ import annotations
 import argparse
 import tomllib
 
+import numpy as np
 import pytest
 
+import pinneck
 from pinneck.calibration import (
     DYNAMIC,
+    PEAK_SCALE_DEG,
+    SHORTFALL_WEIGHT,
     build_tissue,
     calibrate,
+    evaluate,
     from_unit,
     panjabi_fits,
     start_point,
@@ -21,6 +26,7 @@ from pinneck.commands import calibrate as calibrate_cmd
 from pinneck.exceptions import InputError
 from pinneck.panjabi import quasi_static_rotation
 from pinneck.tissue import ComponentParams, load_tissue
+from pinneck.validation import load_nbdl
 
 
 def _params(fit: dict) -> ComponentParams:
@@ -50,6 +56,21 @@ def test_built_tissue_is_complete_and_traceable() -> None:
     for comp in ("x", "y", "z"):
         assert "Moroney" in tissue.params("c4_c3", comp).source
     assert "Panjabi" in tissue.params("c2_c1", "rz").source
+    assert tissue.muscles is not None and "muscle_kp" in tissue.muscles.source
+    assert tissue.muscles.kp == start_point()["muscle_kp"]
+
+
+def test_acceptance_objective_penalises_a_peak_outside_the_range() -> None:
+    """With thresholds, each subject's peak head rotation outside the tests' range of peaks
+    adds SHORTFALL_WEIGHT x distance / PEAK_SCALE_DEG (one subject: the range is its peak)."""
+    test = load_nbdl("1636")
+    model = pinneck.load_model("head_neck", lock="plane")
+    res, ev = evaluate(start_point(), [test], ("head_roty_deg",), model, panjabi=False,
+                       thresholds={"head_roty_deg": 0.0})
+    measured = float(np.max(test.file_columns()["head_roty_deg"]))
+    expected = SHORTFALL_WEIGHT * abs(ev.peaks_deg["1636"] - measured) / PEAK_SCALE_DEG
+    assert expected > 0.0
+    assert res == pytest.approx([1.0 - ev.ratings["1636"]["head_roty_deg"], 0.0, expected])
 
 
 def test_default_set_is_the_calibrated_one() -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ import pinneck
 from pinneck.commands import scale as scale_command
 from pinneck.exceptions import InputError, NotFoundError
 from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.muscles import MuscleParams
 from pinneck.scaling import (
     PRESETS,
     ScaleFactors,
@@ -81,6 +83,12 @@ def test_tissue_factors_follow_the_stated_law() -> None:
     assert t1.k0 == pytest.approx(t0.k0 * 1.2 * 0.9)
     assert t1.k1 == pytest.approx(t0.k1 * 1.2)
     assert t1.xmax == pytest.approx(t0.xmax * 0.9)
+    # Muscles: kp and the strength as a rotational stiffness and a moment, kd as a damping.
+    with_m = replace(base, muscles=MuscleParams(100.0, 10.0, 20.0))
+    m1 = scale_tissue(with_m, f).muscles
+    assert m1.kp == pytest.approx(100.0 * 1.2 * 0.9**3)
+    assert m1.max_moment == pytest.approx(20.0 * 1.2 * 0.9**3)
+    assert m1.kd == pytest.approx(10.0 * 1.2 * 0.9**3 * f.time)
 
 
 def test_dynamic_similarity_without_gravity(tmp_path: Path) -> None:

@@ -16,7 +16,10 @@
      its k1 multiplied by this factor;
    * ``ry_k0``: neutral-zone stiffness of the subaxial levels (C2-C3 ... C7-T1), and
      ``upper_k0``, ``upper_c0``: k0 and c0 of the upper cervical joints (C0-C1, C1-C2; no
-     disc, their own ligaments), which let the head lag C1 as the volunteers' heads do.
+     disc, their own ligaments);
+   * ``muscle_kp``, ``muscle_kd``, ``muscle_max``: the head-in-space postural muscles
+     (:mod:`pinneck.muscles`): gains on the head's rotation and angular velocity and the
+     strength. Isolated segments have no muscles, so the Panjabi terms do not see them.
 
    Translations (x, z) and the rx, rz damping are not fitted (see :data:`TRANSLATIONS`).
 """
@@ -25,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -56,6 +59,9 @@ DYNAMIC: tuple[Parameter, ...] = (
     Parameter("t1_scale", 0.2, 10.0, 0.9732, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
     Parameter("upper_k0", 0.05, 40.0, 0.7333, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
     Parameter("upper_c0", 0.5, 150.0, 43.91, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("muscle_kp", 10.0, 5000.0, 1000.0, True, "N·m/rad", "muscles: head-in-space gain"),
+    Parameter("muscle_kd", 0.5, 100.0, 20.0, True, "N·m·s/rad", "muscles: head rate gain"),
+    Parameter("muscle_max", 5.0, 100.0, 40.0, True, "N·m", "muscles: strength"),
 )
 #: Start values: the best point of the previous seeded run of a chain (docs/validation.md):
 #: run 1, five parameters, CFC 60 drive, 100 evaluations; run 2, seven parameters, CFC 60,
@@ -63,6 +69,8 @@ DYNAMIC: tuple[Parameter, ...] = (
 #: 40 evaluations from here, seed 0, gives the shipped nbdl_calibrated set.
 #: Weight of a rating's shortfall below its acceptance threshold (``thresholds``) [-].
 SHORTFALL_WEIGHT = 3.0
+#: Scale of a peak head rotation's distance outside the subjects' range in the objective [deg].
+PEAK_SCALE_DEG = 10.0
 #: Acceptance thresholds of issue 3 (minimum ISO/TS 18571 overall rating per channel).
 ACCEPTANCE: Mapping[str, float] = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65,
                                    "head_ax_g": 0.65}
@@ -127,7 +135,11 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     joints["head_jaw"] = {"ry": _jaw_entry()}
     defaults = {c: dict(v) for c, v in TRANSLATIONS.items()}
     head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
-    data: dict[str, Any] = {"tissue": head, "defaults": defaults, "joints": joints}
+    muscles = {"kp": x["muscle_kp"], "kd": x["muscle_kd"], "max_moment": x["muscle_max"],
+               "axes": ["y"], "source": f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, "
+               "muscle_max); flexion-extension only (the NBDL tests load no other axis)"}
+    data: dict[str, Any] = {"tissue": head, "muscles": muscles, "defaults": defaults,
+                            "joints": joints}
     if provenance:
         data["provenance"] = dict(provenance)
     return data
@@ -167,6 +179,7 @@ class Evaluation:
     ratings: dict[str, dict[str, float]]
     panjabi_rms: float
     failed: list[str]
+    peaks_deg: dict[str, float] = field(default_factory=dict)
 
 
 def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...],
@@ -176,7 +189,9 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
     """Residuals (1 − overall rating of every subject and channel, plus Panjabi terms).
 
     With ``thresholds`` (channel -> minimum overall rating), each rating below its threshold
-    adds the residual ``SHORTFALL_WEIGHT`` x (threshold − rating).
+    adds the residual ``SHORTFALL_WEIGHT`` x (threshold − rating), and each subject's peak head
+    rotation outside the range of the tests' own peaks adds ``SHORTFALL_WEIGHT`` x (distance
+    outside / :data:`PEAK_SCALE_DEG`): the peak-range criterion of issue 3.
     """
     import numpy as np
 
@@ -186,24 +201,33 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
     tissue = build_tissue(x, unloading=unloading)
     res: list[float] = []
     ratings: dict[str, dict[str, float]] = {}
+    peaks: dict[str, float] = {}
     failed = []
+    measured_peaks = [float(np.max(test.file_columns()["head_roty_deg"])) for test in tests]
+    lo, hi = min(measured_peaks), max(measured_peaks)
     for test in tests:
         try:
             result = run_nbdl(test, model, tissue, cfc=T1_CFC if cfc is None else cfc)
-            rt = rate_response(test, response(test, result), channels)
+            resp = response(test, result)
+            rt = rate_response(test, resp, channels)
             ratings[test.subject] = {c: r.overall for c, r in rt.items()}
+            peaks[test.subject] = float(np.max(resp["head_roty_deg"]))
         except IntegrationError:
             failed.append(test.subject)
             ratings[test.subject] = dict.fromkeys(channels, 0.0)
+            peaks[test.subject] = float("nan")
         res += [1.0 - v for v in ratings[test.subject].values()]
         if thresholds:
             res += [SHORTFALL_WEIGHT * max(thresholds[c] - v, 0.0)
                     for c, v in ratings[test.subject].items() if c in thresholds]
+            peak = peaks[test.subject]
+            outside = max(peak - hi, lo - peak, 0.0) if math.isfinite(peak) else PEAK_SCALE_DEG
+            res.append(SHORTFALL_WEIGHT * outside / PEAK_SCALE_DEG)
     pres = panjabi_residuals(tissue) if panjabi else []
     prms = float(np.sqrt(np.mean(np.square(pres)))) / 0.2 if pres else float("nan")
     allres = res + pres
     cost = float(np.sum(np.square(allres)))
-    return allres, Evaluation(dict(x), cost, ratings, prms, failed)
+    return allres, Evaluation(dict(x), cost, ratings, prms, failed, peaks)
 
 
 @dataclass
@@ -282,12 +306,15 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
                      "channel" + (" + (0.2 x relative Panjabi flexion-extension rotation "
                                   "error)^2 per loaded point" if panjabi else "")
                      + (f" + ({SHORTFALL_WEIGHT:g} x shortfall below the thresholds "
-                        f"{dict(thresholds)})^2" if thresholds else ""),
+                        f"{dict(thresholds)})^2 + ({SHORTFALL_WEIGHT:g} x peak head rotation "
+                        f"outside the subjects' range / {PEAK_SCALE_DEG:g} deg)^2 per subject"
+                        if thresholds else ""),
         "method": f"seeded Latin hypercube ({n_init} points incl. start) + Nelder-Mead, "
                   f"seed {seed}, budget {budget} evaluations",
         "drive": f"T1 ax, az (lab frame assumed, CFC {T1_CFC:g}) and T1 rotation about Y",
         "parameters": {k: float(v) for k, v in best.x.items()},
-        "final_ratings": best.ratings, "final_cost": best.cost,
+        "final_ratings": best.ratings, "final_peaks_deg": best.peaks_deg,
+        "final_cost": best.cost,
         "evaluations": len(history), "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "wall_time_s": round(wall, 1), "unloading": Unloading(unloading).value,
     }

@@ -105,6 +105,8 @@ def compute_channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[s
         if rel0 is None:
             rel0 = rel.copy()
         put("head_rel_torso.rot", i, pin.log3(rel @ rel0.T))
+        if system.muscles is not None:
+            put("muscles.moment", i, system.muscle_moment(float(t[i]), qn, vn))
         loads = dyn.joint_loads(torso, qn, vn, an)
         for c, load in zip(neck.connections, loads, strict=True):
             qfull = np.zeros(6)

@@ -18,7 +18,9 @@ constitutive shape. Everything else follows (density λ_ρ = λ_m/λ_L³):
 * force λ_F = λ_k λ_L, moment λ_F λ_L, acceleration λ_a = λ_L/λ_T², velocity λ_L/λ_T;
 * stop-law constants (:mod:`pinneck.tissue`): translational k0 by λ_k, k1 [N/m²] by λ_k/λ_L,
   c0 by λ_k λ_T, c1 by λ_k λ_T/λ_L, xmin and xmax by λ_L; rotational k0 and k1 by
-  λ_kr = λ_k λ_L², c0 and c1 by λ_kr λ_T, xmin and xmax (angles) unchanged.
+  λ_kr = λ_k λ_L², c0 and c1 by λ_kr λ_T, xmin and xmax (angles) unchanged;
+* postural muscles (:mod:`pinneck.muscles`): kp and max_moment by λ_kr (a moment per angle,
+  a moment), kd by λ_kr λ_T.
 
 Under these factors the equations of motion are invariant: the scaled model under the pulse
 a'(t') = λ_a a(t'/λ_T) moves like the reference with lengths by λ_L and times by λ_T, angles
@@ -30,7 +32,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -245,8 +247,13 @@ def scale_tissue(tissue: TissueSet, factors: ScaleFactors) -> TissueSet:
     provenance = {**tissue.provenance, "scaled_from": tissue.source,
                   "scaling_law": "pinneck.scaling (docs/scaling.md)",
                   "scale_factors": factors.describe()}
+    muscles = tissue.muscles
+    if muscles is not None:
+        kr = factors.tissue_factor("ry", "k0")
+        muscles = replace(muscles, kp=muscles.kp * kr, max_moment=muscles.max_moment * kr,
+                          kd=muscles.kd * factors.tissue_factor("ry", "c0"))
     return TissueSet(f"{tissue.name}_scaled", tissue.status, tissue.unloading, defaults, joints,
-                     tissue.source, provenance)
+                     tissue.source, provenance, muscles)
 
 
 def write_scaled(out_dir: str | Path, factors: ScaleFactors, *, model: str | Path = "head_neck",

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib.resources import files
 from pathlib import Path
 from typing import Any
@@ -242,7 +242,7 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
     except InputError as exc:
         raise InputError(src, f"model.{exc.key}", exc.value, exc.allowed) from None
     ttab = _table(src, "tissue", data.get("tissue", {}))
-    _check_keys(src, "tissue", ttab, {"file", "unloading"})
+    _check_keys(src, "tissue", ttab, {"file", "unloading", "muscles"})
     tfile = ttab.get("file", DEFAULT_TISSUE)
     if isinstance(tfile, str) and (tfile.endswith(".toml") or "/" in tfile):
         tfile = str(_path(src, "tissue.file", tfile, base))
@@ -253,8 +253,13 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
         except ValueError:
             raise InputError(src, "tissue.unloading", ttab["unloading"],
                              "one of " + ", ".join(u.value for u in Unloading)) from None
-        tissue = TissueSet(tissue.name, tissue.status, unloading, tissue.defaults,
-                           tissue.joints, tissue.source, tissue.provenance)
+        tissue = replace(tissue, unloading=unloading)
+    muscles = ttab.get("muscles", True)
+    if not isinstance(muscles, bool):
+        raise InputError(src, "tissue.muscles", muscles,
+                         "true (the tissue set's [muscles] act, if it has them) or false")
+    if not muscles:
+        tissue = replace(tissue, muscles=None)
     motion = motion_from_table(src, _table(src, "excitation", data.get("excitation", {})),
                                base, model)
     itab = dict(_table(src, "integration", data.get("integration", {})))

@@ -19,6 +19,7 @@ from pinneck.dynamics import HybridDynamics
 from pinneck.exceptions import InputError, IntegrationError
 from pinneck.excitation import TorsoMotion
 from pinneck.model import NeckModel
+from pinneck.muscles import MuscleForces
 from pinneck.progress import ProgressBar
 from pinneck.results import Result, compute_channels
 from pinneck.tissue import TissueSet, stop_force, stop_force_derivatives
@@ -81,10 +82,11 @@ class NeckSystem:
         motion: Prescribed torso motion.
         gravity: Whether gravity acts.
         preload: Whether the upright posture is held in equilibrium by a tissue preload.
+        muscles: Whether the tissue set's postural muscles (``tissue.muscles``) act.
     """
 
     def __init__(self, neck: NeckModel, tissue: TissueSet, motion: TorsoMotion, *,
-                 gravity: bool = True, preload: bool = True) -> None:
+                 gravity: bool = True, preload: bool = True, muscles: bool = True) -> None:
         self.neck = neck
         self.tissue = tissue
         self.motion = motion
@@ -93,6 +95,9 @@ class NeckSystem:
         self.unloading = tissue.unloading
         self.n = self.dynamics.n
         self.preload = self.dynamics.static_load() if preload else np.zeros(self.n)
+        self.muscles = (MuscleForces(self.dynamics.model, neck.body("head").frame_id,
+                                     motion.state(0.0).q, tissue.muscles)
+                        if muscles and tissue.muscles is not None else None)
         self.nfev = 0
         self._limits = np.array([
             self._limit_of(k) for c in neck.connections for k in c.components])
@@ -122,10 +127,25 @@ class NeckSystem:
         """Generalized tissue forces (stop law + preload), shape (n,) [N, N·m]."""
         return stop_force(qn, vn, self.params, self.unloading) + self.preload
 
+    def muscle_forces(self, t: float, qn: np.ndarray, vn: np.ndarray) -> np.ndarray:
+        """Generalized forces of the postural muscles at time t, shape (n,) (zero if none)."""
+        if self.muscles is None:
+            return np.zeros(self.n)
+        torso = self.motion.state(t)
+        return self.muscles.forces(torso.q, torso.v, qn, vn)
+
+    def muscle_moment(self, t: float, qn: np.ndarray, vn: np.ndarray) -> np.ndarray:
+        """Muscle moment on the head, world frame, shape (3,) [N·m] (zero if none)."""
+        if self.muscles is None:
+            return np.zeros(3)
+        torso = self.motion.state(t)
+        return self.muscles.moment(torso.q, torso.v, qn, vn)
+
     def accelerations(self, t: float, qn: np.ndarray, vn: np.ndarray) -> np.ndarray:
         """Neck accelerations at time t, shape (n,)."""
-        return self.dynamics.accelerations(self.motion.state(t), qn, vn,
-                                           self.tissue_forces(qn, vn))
+        return self.dynamics.accelerations(
+            self.motion.state(t), qn, vn,
+            self.tissue_forces(qn, vn) + self.muscle_forces(t, qn, vn))
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
         """solve_ivp right-hand side: dy/dt = [v_n, a_n].
@@ -148,6 +168,8 @@ class NeckSystem:
         key = (id(self.params), self.unloading, id(self.preload))
         stop = self._stop if key == self._stop_key else self._stop_law()
         stop(y, out=dyn.tau_neck)
+        if self.muscles is not None:
+            dyn.tau_neck += self.muscles.forces(dyn._tq, dyn._tv, y[:n], y[n:])
         out = np.empty(2 * n)
         out[:n] = y[n:]
         out[n:] = dyn._neck_accelerations(y[:n], y[n:])
@@ -159,8 +181,13 @@ class NeckSystem:
         qn = y[:n]
         vn = y[n:]
         torso = self.motion.state(t)
-        an = self.dynamics.accelerations(torso, qn, vn, self.tissue_forces(qn, vn))
         dfq, dfv = stop_force_derivatives(qn, vn, self.params, self.unloading)
+        tau = self.tissue_forces(qn, vn)
+        if self.muscles is not None:
+            tm, dmq, dmv = self.muscles.derivatives(torso.q, torso.v, qn, vn)
+            tau = tau + tm
+            dfq, dfv = np.diag(dfq) + dmq, np.diag(dfv) + dmv
+        an = self.dynamics.accelerations(torso, qn, vn, tau)
         daq, dav = self.dynamics.acceleration_jacobians(torso, qn, vn, an, dfq, dfv)
         jac = np.zeros((2 * n, 2 * n))
         jac[:n, n:] = np.eye(n)
@@ -193,6 +220,7 @@ def simulate(
     options: IntegrationOptions | None = None,
     gravity: bool = True,
     preload: bool = True,
+    muscles: bool = True,
     initial_velocity: np.ndarray | None = None,
     progress: bool = False,
     meta: dict | None = None,
@@ -206,6 +234,8 @@ def simulate(
         options: Integration parameters (defaults: 0.3 s, rtol 1e-6, atol 1e-8, BDF, 1 ms out).
         gravity: Whether gravity acts (-Z, 9.80665 m/s²).
         preload: Hold the upright posture in equilibrium at t = 0 by a tissue preload.
+        muscles: Let the tissue set's postural muscles act (:mod:`pinneck.muscles`); no
+            effect for a set without ``[muscles]``.
         initial_velocity: Neck rates at t = 0, shape (nv_neck,) [m/s, rad/s]; default zero.
         progress: Show a progress bar on stderr.
         meta: Extra metadata stored in the result (e.g. the scenario).
@@ -218,7 +248,8 @@ def simulate(
             the worst joint coordinate.
     """
     opts = options or IntegrationOptions()
-    system = NeckSystem(neck, tissue, motion, gravity=gravity, preload=preload)
+    system = NeckSystem(neck, tissue, motion, gravity=gravity, preload=preload,
+                        muscles=muscles)
     n = system.n
     y0 = np.zeros(2 * n)
     if initial_velocity is not None:
@@ -265,6 +296,7 @@ def simulate(
                         "nlu": int(sol.nlu), "wall_time_s": wall},
         "gravity": gravity,
         "preload": preload,
+        "muscles": system.muscles is not None,
     }
     if meta:
         info.update(meta)

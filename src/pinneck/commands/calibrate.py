@@ -32,7 +32,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--acceptance", action="store_true",
                    help="also penalise (x3) each rating's shortfall below the issue-3 "
                    "acceptance thresholds (head_roty_deg 0.80, head_alphay_rad_s2 and "
-                   "head_ax_g 0.65)")
+                   "head_ax_g 0.65) and each peak head rotation outside the subjects' range")
     p.add_argument("--out", "-o", type=Path, required=True, help="tissue TOML file to write")
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--budget", type=int, default=100,

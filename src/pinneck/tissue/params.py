@@ -19,6 +19,12 @@ Format (units are fixed per component kind; see ``docs/tissue.md``)::
     [joints.c1_head.ry]           # a joint's own values; missing keys come from [defaults]
     k0 = 30.0
 
+    [muscles]                     # optional: head-in-space postural muscles (pinneck.muscles)
+    kp = 500.0                    # N·m/rad
+    kd = 20.0                     # N·m·s/rad
+    max_moment = 30.0             # N·m
+    axes = ["y"]
+
 Joints are named as in the URDF (``torso_c7`` ... ``c1_head``, ``head_jaw``); components are
 ``x, y, z`` (translations) and ``rx, ry, rz`` (ZYX angles about X, Y, Z).
 """
@@ -37,6 +43,7 @@ import numpy as np
 
 from pinneck.exceptions import InputError, NotFoundError
 from pinneck.model import COMPONENTS, NeckModel
+from pinneck.muscles import MuscleParams, muscles_from_dict
 from pinneck.seed_tables import SEGMENTS, connection_name
 from pinneck.tissue.law import StopLawArrays, Unloading
 
@@ -84,6 +91,7 @@ class TissueSet:
         joints: Per-joint, per-component values (complete after merging the defaults).
         source: File it came from, or ``"<dict>"``.
         provenance: Free-form metadata table (``[provenance]``), e.g. from a calibration.
+        muscles: Lumped postural muscles (``[muscles]``), or None for passive tissue only.
     """
 
     name: str
@@ -93,6 +101,7 @@ class TissueSet:
     joints: Mapping[str, Mapping[str, ComponentParams]]
     source: str
     provenance: Mapping[str, Any] = field(default_factory=dict)
+    muscles: MuscleParams | None = None
 
     def params(self, joint: str, component: str) -> ComponentParams:
         """Parameters of ``joint.component``, from the joint's table or the defaults."""
@@ -123,6 +132,8 @@ class TissueSet:
         if self.provenance:
             lines += ["[provenance]"] + [f"{k} = {_toml_value(v)}"
                                          for k, v in self.provenance.items()] + [""]
+        if self.muscles is not None:
+            lines += self.muscles.to_toml()
         for comp, p in self.defaults.items():
             lines += _table(f"defaults.{comp}", comp, p)
         for joint, comps in self.joints.items():
@@ -191,7 +202,7 @@ def _component(source: str, key: str, comp: str, table: Any,
 
 def tissue_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> TissueSet:
     """Validate and build a :class:`TissueSet` from parsed TOML data."""
-    allowed = {"tissue", "defaults", "joints", "provenance"}
+    allowed = {"tissue", "defaults", "joints", "provenance", "muscles"}
     for key in data:
         if key not in allowed:
             raise InputError(source, key, key, "top-level tables " + ", ".join(sorted(allowed)))
@@ -214,8 +225,9 @@ def tissue_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Tiss
         joints[joint] = {comp: _component(source, f"joints.{joint}.{comp}", comp, t,
                                           defaults.get(comp))
                          for comp, t in comps.items()}
+    muscles = muscles_from_dict(data["muscles"], source) if "muscles" in data else None
     return TissueSet(str(head.get("name", Path(source).stem)), status, unloading, defaults,
-                     joints, source, dict(data.get("provenance", {})))
+                     joints, source, dict(data.get("provenance", {})), muscles)
 
 
 def bundled_tissues() -> list[str]:
