@@ -11,6 +11,10 @@ Writes, under docs/figures/:
 - nbdl_ratings.csv: ISO/TS 18571 ratings (overall, corridor, phase, magnitude, slope) of every
   subject and channel, for the tissue's unloading branch and the other one;
 - nbdl_unloading.csv: mean overall rating per channel and unloading branch;
+- nbdl_drive_filter.csv: the acceptance ratings and peaks with the T1 drive filtered at
+  CFC 10 (the default) and CFC 60;
+- nbdl_muscles_off.csv: the same tissue with its postural muscles removed (passive only):
+  ratings and peaks of the acceptance channels, next to the default's;
 - panjabi_virtual_test.png and panjabi_virtual_test.csv: virtual Panjabi test at every level.
 """
 
@@ -30,7 +34,7 @@ import numpy as np
 
 import pinneck
 from pinneck.exceptions import IntegrationError
-from pinneck.nbdl import RESPONSE_COLUMNS, rate_response, response, run_nbdl
+from pinneck.nbdl import RESPONSE_COLUMNS, T1_CFC, rate_response, response, run_nbdl
 from pinneck.panjabi import plot_virtual_test, virtual_test
 from pinneck.signals import cfc_filter
 from pinneck.tissue import TissueSet, Unloading
@@ -44,12 +48,12 @@ def with_unloading(tissue: TissueSet, unloading: Unloading) -> TissueSet:
     return replace(tissue, unloading=unloading)
 
 
-def run_all(tissue: TissueSet, model, tests) -> dict:
+def run_all(tissue: TissueSet, model, tests, cfc: float = T1_CFC) -> dict:
     out = {}
     for test in tests:
         t0 = time.perf_counter()
         try:
-            res = run_nbdl(test, model, tissue)
+            res = run_nbdl(test, model, tissue, cfc=cfc)
         except IntegrationError as exc:  # reported as a failed run (rating 0)
             print(f"  {test.subject} {tissue.unloading.value}: failed ({exc})", file=sys.stderr)
             out[test.subject] = None
@@ -62,7 +66,7 @@ def run_all(tissue: TissueSet, model, tests) -> dict:
 
 
 def kinematics_figure(tests, runs, path: Path) -> None:
-    fig, axes = plt.subplots(3, 1, figsize=(7, 10), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(7, 12.5), sharex=True)
     for k, test in enumerate(tests):
         col = f"C{k}"
         t = test.time_s
@@ -80,13 +84,15 @@ def kinematics_figure(tests, runs, path: Path) -> None:
                      label=f"model, {test.subject}'s T1 drive")
         axes[1].plot(res.time_s * 1e3, res["head.angvel.y"], "-", color=col, lw=1.4)
         axes[2].plot(res.time_s * 1e3, res["head.rot.y"], "-", color=col, lw=1.4)
+        if "muscles.moment.y" in res.names:
+            axes[3].plot(res.time_s * 1e3, res["muscles.moment.y"], "-", color=col, lw=1.4)
     labels = ["head angular acceleration [rad/s²]", "head angular velocity [rad/s]",
-              "head angular displacement [rad]"]
+              "head angular displacement [rad]", "model muscle moment on head, Y [N·m]"]
     for ax, lab in zip(axes, labels, strict=True):
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)
-    axes[2].set_xlabel("time [ms]")
+    axes[3].set_xlabel("time [ms]")
     axes[0].set_title("NBDL 15 g frontal: model (solid) vs volunteers (dashed)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -138,6 +144,32 @@ def main() -> int:
             print(f"  {row['subject']} {row['channel']:20s} {row['overall']:.3f} "
                   f"(>= {row['threshold']}: {'yes' if ok else 'NO'}); peak "
                   f"{row['model_peak_roty_deg']:.1f} deg")
+    if tissue.muscles is not None:
+        passive = run_all(replace(tissue, muscles=None), model, tests)
+        mrows = []
+        for test in tests:
+            for label, runs in (("default", branches[tissue.unloading]),
+                                ("muscles off", passive)):
+                run = runs[test.subject]
+                mrows.append({"tissue": label, "subject": test.subject, **{
+                    c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},
+                    "model_peak_roty_deg": float(run["response"]["head_roty_deg"].max())
+                    if run else float("nan")})
+                print(f"  {label:11s} {test.subject}: " + ", ".join(
+                    f"{c} {mrows[-1][c]:.3f}" for c in ACCEPT)
+                    + f"; peak {mrows[-1]['model_peak_roty_deg']:.1f} deg")
+        _write_csv(OUT / "nbdl_muscles_off.csv", mrows)
+    cfc60 = run_all(tissue, model, tests, cfc=60.0)
+    frows = []
+    for test in tests:
+        for label, runs in ((f"CFC {T1_CFC:g} (default)", branches[tissue.unloading]),
+                            ("CFC 60", cfc60)):
+            run = runs[test.subject]
+            frows.append({"subject": test.subject, "t1_filter": label, **{
+                c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},
+                "model_peak_roty_deg": float(run["response"]["head_roty_deg"].max())
+                if run else float("nan")})
+    _write_csv(OUT / "nbdl_drive_filter.csv", frows)
     pj = virtual_test(tissue)
     plot_virtual_test(pj, OUT / "panjabi_virtual_test.png")
     prow = [{"plane": r.plane, "level": r.level, "joint": r.joint,

@@ -47,11 +47,14 @@ def translating_motion() -> TorsoMotion:
 
 
 def slow_rhs(system: NeckSystem, t: float, y: np.ndarray) -> np.ndarray:
-    """The right-hand side written plainly: torso state, stop law, mass-matrix partition."""
+    """The right-hand side written plainly: torso state, stop law (+ the postural muscles, whose
+    mapping test_muscles.py checks against Pinocchio's external forces), mass-matrix
+    partition."""
     n = system.n
     qn, vn = y[:n], y[n:]
     torso = system.motion.state(t)
-    tau = stop_force(qn, vn, system.params, system.unloading) + system.preload
+    tau = (stop_force(qn, vn, system.params, system.unloading) + system.preload
+           + system.muscle_forces(t, qn, vn))
     return np.concatenate([vn, system.dynamics.reference_accelerations(torso, qn, vn, tau)])
 
 

@@ -47,6 +47,7 @@ def test_the_default_example_parses() -> None:
     (("model", "urdf"), "missing/model.urdf", "model.urdf", "existing file"),
     (("simulation", "gravity"), "yes", "simulation.gravity", "true or false"),
     (("tissue", "unloading"), "sticky", "tissue.unloading", "elastic"),
+    (("tissue", "muscles"), "off", "tissue.muscles", "true"),
     (("excitation", "rotation", "axis"), [0, 0], "excitation.rotation.axis", "3 numbers"),
     (("excitations",), {}, "excitations", "keys"),
 ])
@@ -65,6 +66,17 @@ def test_bad_values_name_file_key_value_and_what_is_allowed(path: tuple, value: 
     assert words in str(err)
     # The value found: the bad value itself, or the unknown key's name.
     assert repr(value) in str(err) or repr(key.split(".")[-1]) in str(err)
+
+
+def test_muscles_can_be_switched_off() -> None:
+    """The default set has postural muscles; ``[tissue] muscles = false`` drops them only."""
+    on = scenario_from_dict(SMALL, source="on.toml")
+    off = scenario_from_dict({**SMALL, "tissue": {"muscles": False}}, source="off.toml")
+    assert on.tissue.muscles is not None
+    assert off.tissue.muscles is None
+    assert off.tissue.joints == on.tissue.joints
+    assert "muscles.moment.y" not in off.run().names
+    assert np.abs(on.run()["muscles.moment.y"]).max() > 0.0
 
 
 def test_missing_table_column_lists_the_columns(tmp_path: Path) -> None:

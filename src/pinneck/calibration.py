@@ -52,23 +52,24 @@ class Parameter:
 
 #: The dynamic parameters fitted to NBDL.
 DYNAMIC: tuple[Parameter, ...] = (
-    Parameter("ry_k0", 0.05, 40.0, 0.8346, True, "N·m/rad", "ry stiffness inside the range"),
-    Parameter("ry_c0", 0.5, 150.0, 19.47, True, "N·m·s/rad", "ry damping inside the range"),
-    Parameter("ry_c1", 1.0, 5000.0, 320.1, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
-    Parameter("ry_stiffen", 0.5, 30.0, 5.336, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
-    Parameter("t1_scale", 0.2, 10.0, 0.9732, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
-    Parameter("upper_k0", 0.05, 40.0, 0.7333, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
-    Parameter("upper_c0", 0.5, 150.0, 43.91, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
-    Parameter("muscle_kp", 10.0, 5000.0, 1000.0, True, "N·m/rad", "muscles: head-in-space gain"),
-    Parameter("muscle_kd", 0.5, 100.0, 20.0, True, "N·m·s/rad", "muscles: head rate gain"),
-    Parameter("muscle_max", 5.0, 100.0, 40.0, True, "N·m", "muscles: strength"),
+    Parameter("ry_k0", 0.05, 40.0, 0.8042, True, "N·m/rad", "ry stiffness inside the range"),
+    Parameter("ry_c0", 0.5, 150.0, 5.528, True, "N·m·s/rad", "ry damping inside the range"),
+    Parameter("ry_c1", 1.0, 5000.0, 844.4, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
+    Parameter("ry_stiffen", 0.5, 30.0, 6.722, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
+    Parameter("t1_scale", 0.2, 10.0, 6.374, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
+    Parameter("upper_k0", 0.05, 40.0, 0.4095, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 2.062, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("muscle_kp", 10.0, 5000.0, 149.6, True, "N·m/rad", "muscles: head-in-space gain"),
+    Parameter("muscle_kd", 0.5, 100.0, 13.0, True, "N·m·s/rad", "muscles: head rate gain"),
+    Parameter("muscle_max", 5.0, 100.0, 28.35, True, "N·m", "muscles: strength"),
 )
-#: Start values: the best point of the previous seeded run of a chain (docs/validation.md):
-#: run 1, five parameters, CFC 60 drive, 100 evaluations; run 2, seven parameters, CFC 60,
-#: 60 evaluations; run 3, CFC 10, 40 evaluations (these values: its best, 4 digits); run 4,
-#: 40 evaluations from here, seed 0, gives the shipped nbdl_calibrated set.
+#: Start values: the best point of the previous seeded run of a chain (docs/validation.md,
+#: "Calibration"), to 4 digits. Passive chain (runs 1-5, seven parameters) ended at cost 0.810
+#: with 10 of 12 ratings; with the muscles (runs 6-11, ten parameters, --acceptance), run 11
+#: (SHORTFALL_WEIGHT 10, seed 5, 60 evaluations) gave these values, and run 12, 30 evaluations
+#: from here, seed 0, gives the shipped nbdl_calibrated set.
 #: Weight of a rating's shortfall below its acceptance threshold (``thresholds``) [-].
-SHORTFALL_WEIGHT = 3.0
+SHORTFALL_WEIGHT = 10.0
 #: Scale of a peak head rotation's distance outside the subjects' range in the objective [deg].
 PEAK_SCALE_DEG = 10.0
 #: Acceptance thresholds of issue 3 (minimum ISO/TS 18571 overall rating per channel).
