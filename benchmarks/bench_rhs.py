@@ -5,7 +5,9 @@ translation and rotation) and a translating torso (half-sine sled pulse), the ti
 ``pin.aba`` call on the full model (54 DOF), of one RHS at a new time (the torso state is
 evaluated) and at a repeated time (implicit methods' Newton iterations: the torso state is
 cached), and their ratios. Targets: <= 3x aba (rotating), <= 2x aba (translating).
-Rows ``*_numba`` use the numba-compiled stop law (opt-in: ``PINNECK_NUMBA=1``).
+Rows ``*_numba`` use the numba-compiled stop law (opt-in: ``PINNECK_NUMBA=1``). Rows
+``*_passive`` are the same system without the tissue set's postural muscles (``muscles=False``),
+timed side by side, so the muscles' cost is the difference.
 """
 
 from __future__ import annotations
@@ -35,11 +37,15 @@ def measure(path, label: str, number: int = 400, rounds: int = 12) -> dict:
     state = sc.motion.state(0.1)
     q[:7] = state.q
     v[:6] = state.v
+    passive = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity, muscles=False)
     fns = {
         "aba": lambda i: pin.aba(dyn.model, dyn.data, q, v, tau),
         "rhs_new_t": lambda i: system(0.1 + 1e-9 * i, y),
         "rhs_same_t": lambda i: system(0.1, y),
     }
+    if system.muscles is not None:
+        fns["rhs_new_t_passive"] = lambda i: passive(0.1 + 1e-9 * i, y)
+        fns["rhs_same_t_passive"] = lambda i: passive(0.1, y)
     jitted = None
     if jit_kernel() is not None:  # the same system with the numba stop-law kernel
         jitted = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity)
@@ -57,7 +63,8 @@ def main() -> list[dict]:
     rows = []
     for r in out:
         target = TARGET[r["label"]]
-        for key in ("rhs_new_t", "rhs_same_t", "rhs_new_t_numba", "rhs_same_t_numba"):
+        for key in ("rhs_new_t", "rhs_same_t", "rhs_new_t_passive", "rhs_same_t_passive",
+                    "rhs_new_t_numba", "rhs_same_t_numba"):
             if key not in r:
                 continue
             ratio = r[key] / r["aba"]
