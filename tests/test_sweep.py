@@ -20,6 +20,7 @@ from pinneck.sweep import (
     load_sweep,
     monte_carlo,
     run_sweep,
+    scale_tissue,
     sweep_from_dict,
 )
 
@@ -74,6 +75,26 @@ def test_apply_parameters_sets_dotted_keys_and_collects_tissue_scales():
         apply_parameters(BASE, {"tissue_scale.c1_head.k0": 2.0})
     with pytest.raises(InputError):
         apply_parameters(BASE, {"model.lock.x": 1.0})  # model.lock is a string, not a table
+
+
+def test_muscle_parameters_can_be_scaled():
+    """tissue_scale.muscles.<kp|kd|max_moment> multiplies the default set's muscle constants
+    and leaves the joints alone; a set without muscles, or an unknown name, is an error."""
+    import pinneck
+
+    tissue = pinneck.load_tissue()
+    model = pinneck.load_model("head_neck", lock="plane")
+    _, scales = apply_parameters(BASE, {"tissue_scale.muscles.max_moment": 1.5,
+                                        "tissue_scale.muscles.kd": 0.5})
+    scaled = scale_tissue(tissue, model, scales)
+    assert scaled.muscles.max_moment == pytest.approx(1.5 * tissue.muscles.max_moment)
+    assert scaled.muscles.kd == pytest.approx(0.5 * tissue.muscles.kd)
+    assert scaled.muscles.kp == pytest.approx(tissue.muscles.kp)
+    assert scaled.params("c1_head", "ry") == tissue.params("c1_head", "ry")
+    with pytest.raises(InputError, match="muscle parameter among kp, kd, max_moment"):
+        scale_tissue(tissue, model, {"muscles.gain": 2.0})
+    with pytest.raises(InputError, match="has none"):
+        scale_tissue(pinneck.load_tissue("placeholder"), model, {"muscles.kp": 2.0})
 
 
 def test_spec_file_parsing(tmp_path):

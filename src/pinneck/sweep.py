@@ -4,8 +4,9 @@ A sweep is a base scenario (a TOML file, or a parsed dict) plus a list of runs, 
 of *parameters*: dotted paths into the scenario's TOML dict (``excitation.x.peak_g``,
 ``integration.rtol``, ``model.lock``) with their values, or tissue scale factors
 ``tissue_scale.<joint>.<component>.<parameter>`` (``*`` for every joint or every component;
-parameter ``k0 k1 c0 c1 xmin xmax``, or ``k`` for k0 and k1, ``c`` for c0 and c1). A scaled
-tissue set is written into the run's folder (``tissue.toml``) and used for that run.
+parameter ``k0 k1 c0 c1 xmin xmax``, or ``k`` for k0 and k1, ``c`` for c0 and c1), or
+``tissue_scale.muscles.<kp|kd|max_moment>`` for the postural muscles. A scaled tissue set is
+written into the run's folder (``tissue.toml``) and used for that run.
 
 The runs come from a spec file (see ``docs/sweeps.md``): a full grid, a seeded Monte Carlo
 sample, or an explicit list. They run on a local process pool (or in-process with one
@@ -51,6 +52,7 @@ SWEEP_FILE = "sweep.json"
 TISSUE_PREFIX = "tissue_scale."
 _TISSUE_PARAMS = {"k0": ("k0",), "k1": ("k1",), "c0": ("c0",), "c1": ("c1",),
                   "xmin": ("xmin",), "xmax": ("xmax",), "k": ("k0", "k1"), "c": ("c0", "c1")}
+_MUSCLE_PARAMS = ("kp", "kd", "max_moment")  # tissue_scale.muscles.<parameter>
 _DISTRIBUTIONS = ("uniform", "loguniform", "normal", "lognormal", "choice")
 _MODES = ("grid", "monte_carlo", "list")
 _G = STANDARD_GRAVITY  # [m/s²]
@@ -236,9 +238,11 @@ def apply_parameters(base: Mapping[str, Any], params: Mapping[str, Any]) -> tupl
     for key, value in params.items():
         if key.startswith(TISSUE_PREFIX):
             rest = key[len(TISSUE_PREFIX):]
-            if rest.count(".") != 2:
+            if rest.count(".") != 2 and not (rest.startswith("muscles.")
+                                             and rest.count(".") == 1):
                 raise InputError("sweep", key, value, "tissue_scale.<joint>.<component>."
-                                 "<parameter> (joint and component may be *)")
+                                 "<parameter> (joint and component may be *) or "
+                                 "tissue_scale.muscles.<kp|kd|max_moment>")
             if (isinstance(value, bool) or not isinstance(value, int | float)
                     or not math.isfinite(value)):
                 raise InputError("sweep", key, value, "a finite scale factor")
@@ -263,7 +267,18 @@ def scale_tissue(tissue: Any, model: Any, scales: Mapping[str, float]) -> Any:
     from pinneck.tissue import tissue_from_dict
 
     joints: dict[str, dict[str, Any]] = {j: dict(c) for j, c in tissue.joints.items()}
+    muscles = tissue.muscles
     for spec, factor in scales.items():
+        if spec.count(".") == 1:  # muscles.<parameter>
+            pname = spec.split(".")[1]
+            if pname not in _MUSCLE_PARAMS:
+                raise InputError("sweep", TISSUE_PREFIX + spec, pname,
+                                 "a muscle parameter among " + ", ".join(_MUSCLE_PARAMS))
+            if muscles is None:
+                raise InputError("sweep", TISSUE_PREFIX + spec, None,
+                                 f"a tissue set with [muscles] ({tissue.source} has none)")
+            muscles = replace(muscles, **{pname: getattr(muscles, pname) * factor})
+            continue
         jname, comp, pname = spec.split(".")
         if pname not in _TISSUE_PARAMS:
             raise InputError("sweep", TISSUE_PREFIX + spec, pname,
@@ -284,7 +299,7 @@ def scale_tissue(tissue: Any, model: Any, scales: Mapping[str, float]) -> Any:
         if not hits:
             raise InputError("sweep", TISSUE_PREFIX + spec, comp,
                              "a free component of the joint(s), or *")
-    scaled = replace(tissue, joints=joints, name=f"{tissue.name}_scaled",
+    scaled = replace(tissue, joints=joints, name=f"{tissue.name}_scaled", muscles=muscles,
                      provenance={**tissue.provenance, "sweep_scales": dict(scales)})
     text = scaled.to_toml()  # round trip through the file format: validated like a file
     return tissue_from_dict(tomllib.loads(text), source=str(tissue.source))

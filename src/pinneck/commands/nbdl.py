@@ -6,6 +6,7 @@ import argparse
 import json
 import shutil
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -39,6 +40,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="tissue set: bundled name or TOML path (default: the default set)")
     p.add_argument("--unloading", choices=("elastic", "zero"), default=None,
                    help="override the tissue file's unloading branch beyond a stop")
+    p.add_argument("--no-muscles", action="store_true",
+                   help="switch off the tissue set's postural muscles ([muscles]): passive "
+                   "tissue only")
     p.add_argument("--lock", default="plane",
                    help="model lock (plane: sagittal only, the default; none: full 3-D)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
@@ -59,13 +63,14 @@ def _run(args: argparse.Namespace) -> int:
     from pinneck.nbdl import RESPONSE_COLUMNS, plot_response, rate_response, ratings_table, run_nbdl
     from pinneck.nbdl import response as model_response
     from pinneck.results import atomic_write_text
-    from pinneck.tissue import DEFAULT_TISSUE, TissueSet, Unloading, load_tissue
+    from pinneck.tissue import DEFAULT_TISSUE, Unloading, load_tissue
 
     test = _load_subject(args.subject)
     tissue = load_tissue(args.tissue or DEFAULT_TISSUE)
     if args.unloading:
-        tissue = TissueSet(tissue.name, tissue.status, Unloading(args.unloading),
-                           tissue.defaults, tissue.joints, tissue.source, tissue.provenance)
+        tissue = replace(tissue, unloading=Unloading(args.unloading))
+    if args.no_muscles:
+        tissue = replace(tissue, muscles=None)
     model = load_model("head_neck", lock=None if args.lock == "none" else args.lock)
     result = run_nbdl(test, model, tissue, progress=not args.quiet)
     out = result.save(args.out)
@@ -78,7 +83,8 @@ def _run(args: argparse.Namespace) -> int:
     ratings = rate_response(test, resp)
     peak = float(np.max(resp["head_roty_deg"]))
     report = {"subject": test.subject, "source": str(test.source), "tissue": tissue.name,
-              "unloading": tissue.unloading.value, "head_point": "head mass centre",
+              "unloading": tissue.unloading.value, "muscles": tissue.muscles is not None,
+              "head_point": "head mass centre",
               "peak_head_roty_deg": {"model": peak,
                                      "subject": float(np.degrees(np.max(test.head_rot_y)))},
               "ratings": ratings_table(ratings)}
