@@ -93,6 +93,25 @@ def test_the_missed_subject_does_not_regress(tmp_path) -> None:
     assert min(peaks) <= report["peak_head_roty_deg"]["model"] <= max(peaks)
 
 
+def test_no_muscles_flag_runs_the_passive_tissue(tmp_path, run_dir) -> None:
+    """--no-muscles drops the set's [muscles] (and --unloading keeps them): the passive head
+    flexes further (docs/validation.md: 102.3 against 92.3 deg for 1637)."""
+    args = _parser().parse_args(["nbdl", SUBJECT, "--out", str(tmp_path), "-q",
+                                 "--no-muscles", "--unloading", "elastic"])
+    assert args.func(args) == 0
+    passive = json.loads((tmp_path / "rating.json").read_text())
+    default = json.loads((run_dir / "rating.json").read_text())
+    assert passive["muscles"] is False and default["muscles"] is True
+    assert passive["peak_head_roty_deg"]["model"] > default["peak_head_roty_deg"]["model"] + 5
+    kept = _parser().parse_args(["nbdl", SUBJECT, "--out", str(tmp_path / "u"), "-q",
+                                 "--unloading", "elastic"])
+    assert kept.func(kept) == 0
+    report = json.loads((tmp_path / "u" / "rating.json").read_text())
+    assert report["muscles"] is True
+    assert report["peak_head_roty_deg"]["model"] == pytest.approx(
+        default["peak_head_roty_deg"]["model"], abs=1e-9)
+
+
 def test_floor_matches_the_shipped_provenance() -> None:
     from pinneck.tissue import load_tissue
 
