@@ -114,23 +114,31 @@ def test_muscles_hold_the_head_back_and_saturate(tissue: pinneck.TissueSet) -> N
     assert res["head.rot.y"].max() < passive["head.rot.y"].max()
 
 
-def test_energy_is_conserved_with_the_muscle_spring(rng: np.random.Generator) -> None:
-    """No damping anywhere (kd = 0), gravity off, torso at rest, sagittal plane: the muscles'
-    kp term is the potential (M_max²/kp) ln cosh(kp θ / M_max) of the head's pitch θ, and
-    kinetic + tissue + muscle energy stays constant (relative drift < 1e-6)."""
+def _muscle_energy_run(kd: float, rng: np.random.Generator, *, t_end: float, rtol: float,
+                       dt_out: float) -> tuple[np.ndarray, np.ndarray, MuscleParams]:
+    """Undamped tissue, gravity off, torso at rest, sagittal plane, a random initial velocity:
+    the head pitch θ [rad] and the total energy [J], kinetic + tissue + the muscles' kp
+    potential (M_max²/kp) ln cosh(kp θ / M_max)."""
     neck = pinneck.load_model("head_neck", lock="plane")
-    muscles = MuscleParams(kp=60.0, kd=0.0, max_moment=2.0)
+    muscles = MuscleParams(kp=60.0, kd=kd, max_moment=2.0)
     tissue = replace(_quiet_tissue(damped=False), muscles=muscles)
     v0 = rng.normal(size=neck.nv_neck) * 0.5
-    opts = pinneck.IntegrationOptions(t_end=0.25, rtol=1e-11, atol=1e-13, method="DOP853",
-                                      dt_out=0.01)
+    opts = pinneck.IntegrationOptions(t_end=t_end, rtol=rtol, atol=rtol * 1e-2,
+                                      method="DOP853", dt_out=dt_out)
     res = pinneck.simulate(neck, tissue, TorsoMotion(), options=opts, gravity=False,
                            initial_velocity=v0)
     theta = res["head.rot.y"]
-    assert np.abs(theta).max() * muscles.kp > muscles.max_moment  # into the saturation
     m = muscles.max_moment
     energy = (_energy_history(neck, tissue, res)
               + m * m / muscles.kp * np.log(np.cosh(muscles.kp * theta / m)))
+    return theta, energy, muscles
+
+
+def test_energy_is_conserved_with_the_muscle_spring(rng: np.random.Generator) -> None:
+    """kd = 0 and no tissue damping: the kp term is conservative in the sagittal plane, and
+    the total energy stays constant (relative drift < 1e-6 over 0.25 s, DOP853 rtol 1e-11)."""
+    theta, energy, muscles = _muscle_energy_run(0.0, rng, t_end=0.25, rtol=1e-11, dt_out=0.01)
+    assert np.abs(theta).max() * muscles.kp > muscles.max_moment  # into the saturation
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
     assert drift < 1e-6, drift
 
@@ -138,18 +146,7 @@ def test_energy_is_conserved_with_the_muscle_spring(rng: np.random.Generator) ->
 def test_muscle_damping_dissipates(rng: np.random.Generator) -> None:
     """kd > 0 (tissue undamped): total energy never increases, and it decreases by far more
     (> 1e-3 relative) than the conservative run's drift (< 1e-6)."""
-    neck = pinneck.load_model("head_neck", lock="plane")
-    muscles = MuscleParams(kp=60.0, kd=5.0, max_moment=2.0)
-    tissue = replace(_quiet_tissue(damped=False), muscles=muscles)
-    v0 = rng.normal(size=neck.nv_neck) * 0.5
-    opts = pinneck.IntegrationOptions(t_end=0.1, rtol=1e-10, atol=1e-12, method="DOP853",
-                                      dt_out=0.005)
-    res = pinneck.simulate(neck, tissue, TorsoMotion(), options=opts, gravity=False,
-                           initial_velocity=v0)
-    theta = res["head.rot.y"]
-    m = muscles.max_moment
-    energy = (_energy_history(neck, tissue, res)
-              + m * m / muscles.kp * np.log(np.cosh(muscles.kp * theta / m)))
+    _, energy, _ = _muscle_energy_run(5.0, rng, t_end=0.1, rtol=1e-10, dt_out=0.005)
     assert np.all(np.diff(energy) <= 1e-8 * energy[0])
     assert energy[-1] < (1 - 1e-3) * energy[0]
 
