@@ -135,3 +135,9 @@ def test_angle_table_outside_its_range_holds_the_end_value() -> None:
     tt = np.linspace(0.0, 0.1, 11)
     prof = AngleProfile(tt, tt)
     assert prof(0.2) == (pytest.approx(0.1), 0.0, 0.0)
+
+
+def test_angle_table_without_angles_names_the_key() -> None:
+    with pytest.raises(InputError) as err:
+        AngleProfile(np.array([0.0, 0.1]), None, source="pulse.csv", key="angle_deg")
+    assert err.value.key == "angle_deg" and "pulse.csv" in str(err.value)

@@ -303,6 +303,8 @@ class AngleProfile:
             self._range = (0.0, math.inf)
             self.description: dict = {"kind": "none"}
             return
+        if angle_rad is None:
+            raise InputError(source, key, None, "angles (angle_rad) for the given times")
         t, th = check_table(time_s, angle_rad, source=source, key=key)
         spline = CubicSpline(t, th, bc_type="natural")
         self._spline = FastPoly(spline)

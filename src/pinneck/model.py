@@ -246,8 +246,8 @@ def load_model(name_or_path: str | Path = "head_neck", *,
         com = placement * pin.SE3(np.eye(3), inertia.lever)
         cid = model.addFrame(pin.Frame(f"{link_name}.com", joint_id, fid, com,
                                        pin.FrameType.OP_FRAME))
-        bodies.append(Body(link_name, fid, cid, tuple(float(x) for x in inertia.lever),
-                           float(inertia.mass)))
+        lx, ly, lz = (float(x) for x in inertia.lever)
+        bodies.append(Body(link_name, fid, cid, (lx, ly, lz), float(inertia.mass)))
         return fid
 
     def walk(link_name: str, joint_id: int, placement: pin.SE3, frame_id: int) -> None:

@@ -51,7 +51,8 @@ NBDL_OPTIONS = dict(rtol=1e-4, atol=1e-6, method="BDF")
 def t1_point(model: NeckModel) -> tuple[float, float, float]:
     """T1 in the torso frame [m]: the torso's point at the torso-C7 joint."""
     placement = model.model.frames[model.points["t1"]].placement
-    return tuple(float(v) for v in placement.translation)  # type: ignore[return-value]
+    x, y, z = (float(v) for v in placement.translation)
+    return (x, y, z)
 
 
 def nbdl_motion(test: NbdlTest, model: NeckModel, *, cfc: float | None = T1_CFC) -> TorsoMotion:

@@ -202,7 +202,8 @@ def motion_from_table(src: str, table: Mapping[str, Any], base: Path,
             raise InputError(src, "excitation.driven_point", point_raw,
                              "'reference' or a 3-vector: this model has no torso_c7 joint")
         placement = model.model.frames[model.points["t1"]].placement
-        point = tuple(float(v) for v in placement.translation)
+        px, py, pz = (float(v) for v in placement.translation)
+        point = (px, py, pz)
     else:
         point = _vector(src, "excitation.driven_point", point_raw)
     rot = _table(src, "excitation.rotation", table.get("rotation", {}))

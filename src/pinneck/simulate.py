@@ -166,7 +166,9 @@ class NeckSystem:
             self._t_torso = t
             self._motion_of_cache = self.motion
         key = (id(self.params), self.unloading, id(self.preload))
-        stop = self._stop if key == self._stop_key else self._stop_law()
+        stop = self._stop
+        if stop is None or key != self._stop_key:
+            stop = self._stop_law()
         stop(y, out=dyn.tau_neck)
         if self.muscles is not None:
             dyn.tau_neck += self.muscles.forces(dyn._tq, dyn._tv, y[:n], y[n:])

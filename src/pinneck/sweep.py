@@ -566,8 +566,8 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 1,
     for i in chosen:
         run_dir = out / "runs" / ids[i]
         marker = read_marker(run_dir)
-        same = marker is not None and marker.get("params") == _jsonable(dict(sweep.runs[i]))
-        if same and (marker["status"] == "ok" or not retry_failed):
+        if (marker is not None and marker.get("params") == _jsonable(dict(sweep.runs[i]))
+                and (marker["status"] == "ok" or not retry_failed)):
             skipped += 1
             continue
         todo.append({"id": ids[i], "params": dict(sweep.runs[i]), "base": dict(sweep.base),
@@ -683,11 +683,12 @@ def write_summary(out: str | Path, ids: Sequence[str] | None = None) -> tuple[
                 frame[col] = frame[col].astype(str)
     csv = out / "summary.csv"
     atomic_write_text(csv, frame.to_csv(index=False))
-    parquet: Path | None = out / "summary.parquet"
+    target = out / "summary.parquet"
+    parquet: Path | None = target
     try:
         tmp = out / ".summary.parquet.tmp"
         frame.to_parquet(tmp, index=False)
-        tmp.replace(parquet)
+        tmp.replace(target)
     except ImportError:
         warnings.warn("pyarrow is not installed: summary.parquet not written", stacklevel=2)
         parquet = None

@@ -76,6 +76,7 @@ def format_report(report: dict[str, Any]) -> str:
     """Format a report as a plain-text table (its ``warnings`` are not included)."""
     lines = [f"injury criteria of {report['results_dir']} (sample rate {report['sample_rate_hz']:g}"
              f" Hz, {1e3 * report['duration_s']:.1f} ms, size {report['size']})", ""]
+    rows: list[tuple[str, ...]]  # both tables below: their rows differ in length
     rows = [("criterion", "value", "at [ms]", "threshold", "filter", "status")]
     for name, c in report["criteria"].items():
         threshold = _num(c["threshold"]) + (

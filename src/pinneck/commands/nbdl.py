@@ -8,7 +8,7 @@ import shutil
 import sys
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover
     from pinneck.validation import NbdlTest
@@ -82,6 +82,7 @@ def _run(args: argparse.Namespace) -> int:
     atomic_write_text(out / "response.csv", "\n".join(lines) + "\n")
     ratings = rate_response(test, resp)
     peak = float(np.max(resp["head_roty_deg"]))
+    report: dict[str, Any]
     report = {"subject": test.subject, "source": str(test.source), "tissue": tissue.name,
               "unloading": tissue.unloading.value, "muscles": tissue.muscles is not None,
               "head_point": "head mass centre",

@@ -20,6 +20,7 @@ stop counts as loading, so that a stop can hold a static load.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -166,10 +167,13 @@ def _stop_kernel_py(y: np.ndarray, table: np.ndarray, zero: bool, out: np.ndarra
                                 + (table[2, i] + table[3, i] * e) * xd)
 
 
-_KERNEL: list = []  # the numba-compiled kernel, once built (empty: not tried yet)
+#: Signature of the stop-law kernel: ``kernel(y, table, zero, out)`` writes into ``out``.
+StopKernel = Callable[[np.ndarray, np.ndarray, bool, np.ndarray], None]
+
+_KERNEL: list[StopKernel | None] = []  # the numba-compiled kernel (empty: not tried yet)
 
 
-def jit_kernel() -> object | None:
+def jit_kernel() -> StopKernel | None:
     """The stop-law kernel compiled by numba (cached on disk), or None without numba.
 
     Importing numba and loading the compiled kernel costs some 0.5-1 s per process, more

@@ -437,7 +437,8 @@ def nbdl_corridor(
                 f"tests whose time ranges overlap by at least one step (overlap {start!r} "
                 f"to {end!r} s)",
             )
-        time_s = start + step * np.arange(int(math.floor((end - start) / step + 1e-9)) + 1)
+        count = int(math.floor((end - start) / step + 1e-9)) + 1
+        time_s = start + step * np.arange(count, dtype=np.float64)
         stack = np.stack([np.interp(time_s, t.time_s, t.channel(channel)) for t in tests])
     return NbdlCorridor(
         channel=info.name,

@@ -503,7 +503,7 @@ def _dtw_path(
             steps[cells * width + d - 2 * cells + r - 1] = choice
     path_i = np.empty(2 * n - 1, dtype=np.intp)
     path_j = np.empty(2 * n - 1, dtype=np.intp)
-    table = memoryview(steps)
+    table = steps.data  # a memoryview: indexing it gives Python ints, fast
     i = j = n - 1
     count = 0
     while True:

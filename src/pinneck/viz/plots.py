@@ -13,6 +13,7 @@ import io
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -21,12 +22,16 @@ from matplotlib.figure import Figure
 from pinneck.viz.results import Run, load_run, write_bytes_atomic
 from pinneck.viz.subject import G, Subject, load_subject, world_is_sled
 
+if TYPE_CHECKING:
+    from matplotlib.typing import LegendLocType  # matplotlib >= 3.8
+
 AXIS_COLORS = {"x": "C0", "y": "C1", "z": "C2", "rx": "C0", "ry": "C1", "rz": "C2"}
-SUBJECT_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.2}
+SUBJECT_STYLE: dict[str, Any] = {"color": "0.35", "linestyle": "--", "linewidth": 1.2}
 FORMATS = ("png", "svg")
 
 
-def _style(ax: Axes, title: str, ylabel: str, legend: str | None = "best") -> None:
+def _style(ax: Axes, title: str, ylabel: str,
+           legend: LegendLocType | None = "best") -> None:
     ax.set_title(title, fontsize=10)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
@@ -34,8 +39,16 @@ def _style(ax: Axes, title: str, ylabel: str, legend: str | None = "best") -> No
         ax.legend(fontsize=7, loc=legend)
 
 
+def _to_g(a: Any) -> Any:  # matplotlib passes arrays (its stubs say ArrayLike)
+    return a / G
+
+
+def _from_g(g: Any) -> Any:
+    return g * G
+
+
 def _g_axis(ax: Axes) -> None:
-    ax.secondary_yaxis("right", functions=(lambda a: a / G, lambda g: g * G)).set_ylabel("[g]")
+    ax.secondary_yaxis("right", functions=(_to_g, _from_g)).set_ylabel("[g]")
 
 
 def _plot_axes(ax: Axes, ms: np.ndarray, values: np.ndarray | None, name: str, scale: float,
@@ -168,8 +181,8 @@ def head_displacement(run: Run, subject: Subject | None) -> Figure | None:
     ax_r.set_xlabel("time [ms]")
     path = rel if rel is not None else world
     ax_p.plot(path[:, 0], path[:, 2], color="C3", label=f"head rel. {ref_name.upper()}")
-    if sx is not None and sz is not None:
-        ax_p.plot(sx, sz, label=f"{subject.label}", **SUBJECT_STYLE)  # type: ignore[union-attr]
+    if subject is not None and sx is not None and sz is not None:
+        ax_p.plot(sx, sz, label=f"{subject.label}", **SUBJECT_STYLE)
     ax_p.set_aspect("equal", adjustable="datalim")
     ax_p.set_xlabel("x (forward) [mm]")
     _style(ax_p, "Head mass-centre path (x-z plane)", "z (up) [mm]")

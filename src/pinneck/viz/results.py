@@ -83,7 +83,8 @@ class Run:
         if not any(self.has(c) for c in cols):
             return None
         n = len(self.channels)
-        return np.column_stack([self.column(c) if self.has(c) else np.zeros(n) for c in cols])
+        return np.column_stack([self.channels[c].to_numpy(dtype=float) if self.has(c)
+                                else np.zeros(n) for c in cols])
 
     @cached_property
     def names(self) -> dict[str, set[str]]:
