@@ -126,14 +126,12 @@ class MuscleForces:
         self.n = model.nv - 6
         self._axes = tuple(AXES.index(a) for a in params.axes)
         # The head's angular Jacobian is its joint's (a couple does not care about the point):
-        # the columns of the joints that support the head, a contiguous block of the v order
-        # from the torso on (the jaw, if any, comes after the head).
+        # data.J's angular rows on the columns of the joints that support the head, zero on
+        # the others (the jaw's, or any branch off the torso).
         self._joint = model.frames[head_frame].parentJoint
-        cols = [i for j in model.supports[self._joint] if j > 0
-                for i in range(model.idx_vs[j], model.idx_vs[j] + model.nvs[j])]
-        if cols != list(range(len(cols))):
-            raise ValueError("the head's supporting joints must come first in the v order")
-        self._nsup = len(cols)
+        support = {i for j in model.supports[self._joint] if j > 0
+                   for i in range(model.idx_vs[j], model.idx_vs[j] + model.nvs[j])}
+        self._off = np.array([i for i in range(model.nv) if i not in support], dtype=int)
         q = pin.neutral(model)
         q[:7] = torso_q0
         pin.forwardKinematics(model, self.data, q)
@@ -147,7 +145,7 @@ class MuscleForces:
 
         Returns:
             e, shape (3,) (world frame), and the Jacobian with respect to all coordinates,
-            shape (3, 6 + n) (a view of ``data.J`` when no joint hangs from the head).
+            shape (3, 6 + n) (a view of ``data.J`` when every joint supports the head).
         """
         q, v = self._q, self._v
         q[:7] = torso_q
@@ -157,9 +155,9 @@ class MuscleForces:
         data = self.data
         pin.computeJointJacobians(self.model, data, q)
         jac = data.J[3:]  # WORLD convention: the angular rows are the world angular Jacobian
-        if self._nsup < jac.shape[1]:
+        if self._off.size:
             jac = jac.copy()
-            jac[:, self._nsup:] = 0.0
+            jac[:, self._off] = 0.0
         return pin.log3(data.oMi[self._joint].rotation @ self._r0_t), jac
 
     def _drive(self, e: np.ndarray, jac: np.ndarray) -> list[tuple[int, float, float]]:
