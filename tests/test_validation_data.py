@@ -1,4 +1,4 @@
-"""Tests of the reference data loaders (pinneck.validation.data).
+"""Tests of the reference data loaders (pinneck.validation.nbdl_data, .panjabi_data).
 
 Raw values are read independently of the loader: with the csv module, from the files found
 through importlib.resources, and some are quoted from the file text. Expected facts about
@@ -17,9 +17,7 @@ import numpy as np
 import pytest
 
 from pinneck.exceptions import InputError, NotFoundError
-from pinneck.validation import data
-from pinneck.validation.data import (
-    G0,
+from pinneck.validation import (
     NBDL_CHANNELS,
     NBDL_COLUMNS,
     PANJABI_LEVEL_JOINTS,
@@ -31,7 +29,9 @@ from pinneck.validation.data import (
     load_nbdl,
     load_panjabi,
     nbdl_corridor,
+    nbdl_data,
 )
+from pinneck.validation.nbdl_data import G0
 
 NBDL_DIR = files("pinneck").joinpath("data", "nbdl")
 PANJABI_DIR = files("pinneck").joinpath("data", "panjabi")
@@ -177,7 +177,7 @@ def test_discovery_does_not_assume_four_subjects(tmp_path, monkeypatch):
     for subject in ("1635", "1700", "99"):
         write(tmp_path, f"subject-{subject}.csv", raw_nbdl_text())
     write(tmp_path, "README.md", "not a subject")
-    monkeypatch.setattr(data, "_nbdl_dir", lambda: tmp_path)
+    monkeypatch.setattr(nbdl_data, "_nbdl_dir", lambda: tmp_path)
     assert bundled_nbdl_subjects() == ["99", "1635", "1700"]
     assert load_nbdl("1700").subject == "1700"
     corridor = nbdl_corridor(bundled_nbdl_subjects(), "head_rot_y")

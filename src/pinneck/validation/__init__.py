@@ -6,27 +6,29 @@
 - :func:`load_panjabi`: Panjabi (2001) moment-rotation curves of each cervical level.
 """
 
-from pinneck.validation.data import (
+from pinneck.validation.iso18571 import Rating, rate
+from pinneck.validation.nbdl_data import (
     G0,
     NBDL_CHANNELS,
     NBDL_COLUMNS,
     NBDL_TIME_COLUMN,
+    NbdlChannel,
+    NbdlCorridor,
+    NbdlTest,
+    bundled_nbdl_subjects,
+    load_nbdl,
+    nbdl_corridor,
+)
+from pinneck.validation.panjabi_data import (
     NEUTRAL_ZONE_MOMENT,
     PANJABI_LEVEL_JOINTS,
     PANJABI_LEVELS,
     PANJABI_PLANE_COMPONENTS,
     PANJABI_PLANES,
-    NbdlChannel,
-    NbdlCorridor,
-    NbdlTest,
     PanjabiLevel,
     PanjabiPlane,
-    bundled_nbdl_subjects,
-    load_nbdl,
     load_panjabi,
-    nbdl_corridor,
 )
-from pinneck.validation.iso18571 import Rating, rate
 
 __all__ = [
     "G0",
