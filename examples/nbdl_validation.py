@@ -1,6 +1,6 @@
 """Validate the default tissue set: NBDL volunteers, virtual Panjabi test, unloading branches.
 
-Run from the repository root (about 1 minute):
+Run from the repository root (about 2 minutes):
 
     /work/venv/bin/python examples/nbdl_validation.py
 
@@ -9,7 +9,7 @@ Writes, under docs/figures/:
   displacement vs time, model vs the four volunteers (the style of the seed's Figures
   11.1.4-11.1.6); each model curve is driven by that subject's own T1 motion;
 - nbdl_ratings.csv: ISO/TS 18571 ratings (overall, corridor, phase, magnitude, slope) of every
-  subject and channel, for the tissue's unloading branch and the other one;
+  subject and channel, for the tissue's unloading branch and the other ones;
 - nbdl_unloading.csv: mean overall rating per channel and unloading branch;
 - nbdl_drive_filter.csv: the acceptance ratings and peaks with the T1 drive filtered at
   CFC 10 (the default) and CFC 60;
@@ -107,9 +107,10 @@ def main() -> int:
     peaks = [np.degrees(t.head_rot_y.max()) for t in tests]
     print(f"tissue {tissue.name} ({tissue.unloading.value}); measured peak head rotation "
           f"{min(peaks):.1f}-{max(peaks):.1f} deg")
-    other = Unloading.ZERO if tissue.unloading is Unloading.ELASTIC else Unloading.ELASTIC
-    branches = {tissue.unloading: run_all(tissue, model, tests),
-                other: run_all(with_unloading(tissue, other), model, tests)}
+    branches = {tissue.unloading: run_all(tissue, model, tests)}
+    for other in Unloading:  # every other branch, same parameters
+        if other is not tissue.unloading:
+            branches[other] = run_all(with_unloading(tissue, other), model, tests)
     kinematics_figure(tests, branches[tissue.unloading], OUT / "nbdl_head_kinematics.png")
     rows, means = [], []
     for unl, runs in branches.items():

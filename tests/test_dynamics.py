@@ -228,3 +228,23 @@ def test_damping_dissipates(head_neck: pinneck.NeckModel, rng: np.random.Generat
     energy = _energy_history(head_neck, tissue, res)
     assert np.all(np.diff(energy) <= 1e-7 * energy[0])
     assert energy[-1] < 0.9 * energy[0]
+
+
+def test_smooth_zero_unloading_dissipates(rng: np.random.Generator) -> None:
+    """SMOOTH_ZERO with the dampers off: kinetic + elastic-branch potential energy never
+    increases (dE/dt = x' F_elastic (w - 1) <= 0 beyond a stop moving back, 0 elsewhere) and
+    does decrease once the stops are crossed."""
+    from dataclasses import replace
+
+    from pinneck.tissue import Unloading
+
+    neck = pinneck.load_model("head_neck", lock="plane")
+    tissue = replace(_quiet_tissue(damped=False), unloading=Unloading.SMOOTH_ZERO)
+    v0 = rng.normal(size=neck.nv_neck) * 0.5
+    opts = pinneck.IntegrationOptions(t_end=0.1, rtol=1e-10, atol=1e-12, method="DOP853",
+                                      dt_out=0.005)
+    res = pinneck.simulate(neck, tissue, TorsoMotion(), options=opts, gravity=False,
+                           initial_velocity=v0)
+    energy = _energy_history(neck, tissue, res)
+    assert np.all(np.diff(energy) <= 1e-8 * energy[0])
+    assert energy[-1] < (1 - 1e-3) * energy[0]

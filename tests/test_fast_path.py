@@ -128,7 +128,7 @@ def test_torso_state_values_match_twin(motion_fn):
 
 
 @pytest.mark.parametrize("jit", [False, True])
-@pytest.mark.parametrize("unloading", list(Unloading))
+@pytest.mark.parametrize("unloading", [Unloading.ELASTIC, Unloading.ZERO])
 def test_stop_law_evaluator_matches_scalar_law(unloading, jit):
     if jit:
         pytest.importorskip("numba")
@@ -151,6 +151,27 @@ def test_stop_law_evaluator_matches_scalar_law(unloading, jit):
         assert np.allclose(ev._numpy(y), want, rtol=1e-13, atol=1e-12)  # NumPy fallback
         ev(y, out=out)
         assert np.allclose(out, want, rtol=1e-13, atol=1e-12)
+
+
+def test_smooth_zero_evaluator_is_the_plain_law_plus_preload():
+    """SMOOTH_ZERO is a validation option off the hot path: the evaluator runs the plain
+    vectorised law (never the compiled kernel), checked against the scalar twin."""
+    rng = np.random.default_rng(6)
+    n = 40
+    xmin = -rng.uniform(0.0, 0.5, n)
+    band = rng.uniform(0.5, 5.0, n)
+    p = StopLawArrays(rng.uniform(1, 10, n), rng.uniform(0, 100, n), rng.uniform(0, 1, n),
+                      rng.uniform(0, 10, n), xmin, xmin + rng.uniform(0.0, 1.0, n), band)
+    preload = rng.normal(size=n)
+    ev = StopLawEvaluator(p, Unloading.SMOOTH_ZERO, preload, jit=True)
+    assert ev._kernel is None
+    for _ in range(20):
+        y = rng.normal(0.0, 0.8, 2 * n)
+        want = np.array([stop_force_scalar(y[i], y[n + i], p.k0[i], p.k1[i], p.c0[i],
+                                           p.c1[i], p.xmin[i], p.xmax[i],
+                                           Unloading.SMOOTH_ZERO, band[i])
+                         for i in range(n)]) + preload
+        assert np.allclose(ev(y), want, rtol=1e-13, atol=1e-12)
 
 
 @pytest.mark.parametrize("motion_fn", [rotating_motion, translating_motion])

@@ -20,11 +20,14 @@ from pinneck.tissue import (
 )
 
 P = dict(k0=10.0, k1=1000.0, c0=0.5, c1=20.0, xmin=-0.1, xmax=0.2)
+#: Rate band of the SMOOTH_ZERO branch in these tests [1/s of the coordinate's unit].
+BAND = 2.0
 
 
 def arrays(n: int = 1, **over: float) -> StopLawArrays:
     p = {**P, **over}
-    return StopLawArrays(*(np.full(n, p[k]) for k in ("k0", "k1", "c0", "c1", "xmin", "xmax")))
+    return StopLawArrays(*(np.full(n, p[k]) for k in ("k0", "k1", "c0", "c1", "xmin", "xmax")),
+                         band=np.full(n, BAND))
 
 
 def f(x: float, xd: float, mode: Unloading = Unloading.ELASTIC) -> float:
@@ -71,8 +74,12 @@ def test_array_result_equals_a_scalar_loop(mode: Unloading, rng: np.random.Gener
     x[:6] = [P["xmax"], P["xmin"], P["xmax"] + 1e-12, P["xmin"] - 1e-12, 0.0, 0.3]
     xd[:6] = [0.0, 0.0, -1.0, 1.0, 0.0, 0.0]
     vec = stop_force(x, xd, arrays(n), mode)
-    loop = [stop_force_scalar(a, b, **P, unloading=mode) for a, b in zip(x, xd, strict=True)]
-    np.testing.assert_allclose(vec, loop, rtol=1e-14, atol=1e-14)
+    loop = [stop_force_scalar(a, b, **P, unloading=mode, band=BAND)
+            for a, b in zip(x, xd, strict=True)]
+    # SMOOTH_ZERO's weight is applied to k and c separately in the array form and to the
+    # product in the loop: rounding differs at the 1e-13 level.
+    tol = 1e-12 if mode is Unloading.SMOOTH_ZERO else 1e-14
+    np.testing.assert_allclose(vec, loop, rtol=tol, atol=tol)
 
 
 @pytest.mark.parametrize("mode", list(Unloading))
@@ -85,19 +92,44 @@ def test_dampers_are_passive(mode: Unloading, rng: np.random.Generator) -> None:
     assert np.all(damping_only * xd <= 0.0)
 
 
-def test_derivatives_match_finite_differences(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("mode", [Unloading.ELASTIC, Unloading.SMOOTH_ZERO])
+def test_derivatives_match_finite_differences(mode: Unloading, rng: np.random.Generator) -> None:
+    # Central differences, step 1e-7; the rates are drawn wide (normal, sd 2 = the band) so
+    # that many SMOOTH_ZERO points sit inside the band, where dw/dx' matters.
     n = 200
     x = rng.uniform(-0.5, 0.5, n)
-    xd = rng.normal(size=n)
+    xd = rng.normal(size=n) * BAND
     p = arrays(n)
-    dfx, dfv = stop_force_derivatives(x, xd, p, Unloading.ELASTIC)
+    dfx, dfv = stop_force_derivatives(x, xd, p, mode)
     h = 1e-7
-    fdx = (stop_force(x + h, xd, p, Unloading.ELASTIC) - stop_force(x - h, xd, p,
-                                                                     Unloading.ELASTIC)) / (2 * h)
-    fdv = (stop_force(x, xd + h, p, Unloading.ELASTIC) - stop_force(x, xd - h, p,
-                                                                     Unloading.ELASTIC)) / (2 * h)
+    fdx = (stop_force(x + h, xd, p, mode) - stop_force(x - h, xd, p, mode)) / (2 * h)
+    fdv = (stop_force(x, xd + h, p, mode) - stop_force(x, xd - h, p, mode)) / (2 * h)
     np.testing.assert_allclose(dfx, fdx, rtol=1e-6, atol=1e-6)
     np.testing.assert_allclose(dfv, fdv, rtol=1e-6, atol=1e-6)
+
+
+def test_smooth_zero_is_continuous_and_tends_to_zero() -> None:
+    """SMOOTH_ZERO beyond xmax: the elastic value at rest and moving out, 0 from a rate of
+    -BAND back in, continuous in between (no jump at x' = 0, unlike ZERO), and it equals ZERO
+    outside the band."""
+    x = 0.25  # beyond xmax
+    elastic_at_rest = f(x, 0.0, Unloading.ELASTIC)
+    assert f(x, 0.0, Unloading.SMOOTH_ZERO) == pytest.approx(elastic_at_rest)
+    assert f(x, 1.0, Unloading.SMOOTH_ZERO) == f(x, 1.0, Unloading.ELASTIC)
+    assert f(x, -BAND, Unloading.SMOOTH_ZERO) == 0.0
+    assert f(x, -3 * BAND, Unloading.SMOOTH_ZERO) == f(x, -3 * BAND, Unloading.ZERO) == 0.0
+    rates = np.linspace(-1.5 * BAND, 0.5 * BAND, 2001)
+    vals = np.array([f(x, r, Unloading.SMOOTH_ZERO) for r in rates])
+    assert np.max(np.abs(np.diff(vals))) < 0.01 * abs(elastic_at_rest)  # no jump
+    # Halfway through the band the smoothstep weight is exactly 1/2.
+    half = -(60.0 * x + 1.5 * -BAND / 2) * 0.5
+    assert f(x, -BAND / 2, Unloading.SMOOTH_ZERO) == pytest.approx(half)
+
+
+def test_smooth_zero_needs_the_band() -> None:
+    p = StopLawArrays(*(np.full(1, P[k]) for k in ("k0", "k1", "c0", "c1", "xmin", "xmax")))
+    with pytest.raises(ValueError, match="band"):
+        stop_force(np.array([0.3]), np.array([-1.0]), p, Unloading.SMOOTH_ZERO)
 
 
 def test_bundled_tissue_covers_both_models(tissue: pinneck.TissueSet,

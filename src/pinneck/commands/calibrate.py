@@ -37,7 +37,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--budget", type=int, default=100,
                    help="objective evaluations (default 100, ~20 min for 4 subjects)")
-    p.add_argument("--unloading", choices=("elastic", "zero"), default="elastic",
+    p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default="elastic",
                    help="unloading branch of the stops during the fit (default elastic)")
     p.add_argument("--name", default=None, help="tissue set name (default: the file stem)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")

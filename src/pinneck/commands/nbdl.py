@@ -38,7 +38,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", "-o", type=Path, required=True, help="results folder to write")
     p.add_argument("--tissue", default=None,
                    help="tissue set: bundled name or TOML path (default: the default set)")
-    p.add_argument("--unloading", choices=("elastic", "zero"), default=None,
+    p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default=None,
                    help="override the tissue file's unloading branch beyond a stop")
     p.add_argument("--no-muscles", action="store_true",
                    help="switch off the tissue set's postural muscles ([muscles]): passive "

@@ -33,12 +33,24 @@ class Unloading(StrEnum):
     Attributes:
         ZERO: The seed's text read literally (Eqs 11.1.3-4 print 0): k = c = 0, so the tissue
             carries no load while unloading beyond a stop; strongly dissipative (hysteretic).
+            Discontinuous in the rate: the integrators chatter on the switch and fail.
+        SMOOTH_ZERO: ZERO regularised: beyond a stop, k and c are scaled by a factor that
+            falls smoothly (C1, smoothstep) from 1 at rest to 0 at a rate of
+            :data:`SMOOTH_ZERO_BAND` back toward the range, so that the law is continuous
+            and can be integrated. It tends to ZERO as the band shrinks.
         ELASTIC: k and c keep their loading values: the stop unloads along its loading curve
             (only the dampers dissipate).
     """
 
     ZERO = "zero"
+    SMOOTH_ZERO = "smooth_zero"
     ELASTIC = "elastic"
+
+
+#: Rate band of :attr:`Unloading.SMOOTH_ZERO` over which k and c fall to 0:
+#: rotations [rad/s], translations [m/s]. Chosen as the narrowest that the BDF integrator
+#: gets through an NBDL run in about 10 s (0.5 rad/s and 0.01 m/s did not finish in 300 s).
+SMOOTH_ZERO_BAND: dict[str, float] = {"rotation": 5.0, "translation": 0.1}
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,32 @@ class StopLawArrays:
     c1: np.ndarray
     xmin: np.ndarray
     xmax: np.ndarray
+    #: Rate band of :attr:`Unloading.SMOOTH_ZERO` per coordinate [rad/s or m/s] (None: not
+    #: set; :meth:`pinneck.tissue.TissueSet.arrays_for` sets it from the component kinds).
+    band: np.ndarray | None = None
+
+
+def _smoothstep(s: np.ndarray) -> np.ndarray:
+    """3s² − 2s³ on [0, 1], 0 below, 1 above (C1)."""
+    s = np.clip(s, 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s)
+
+
+def _unloading_weight(x: np.ndarray, xdot: np.ndarray, p: StopLawArrays
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """SMOOTH_ZERO's factor w on k and c beyond a stop, and dw/dx' (1 and 0 elsewhere)."""
+    if p.band is None:
+        raise ValueError("Unloading.SMOOTH_ZERO needs StopLawArrays.band (rate band per "
+                         "coordinate); TissueSet.arrays_for sets it")
+    over = x > p.xmax
+    under = x < p.xmin
+    back = np.where(over, -xdot, np.where(under, xdot, 0.0))  # rate back toward the range
+    s = back / p.band
+    inside = (s > 0.0) & (s < 1.0) & (over | under)
+    w = np.where(over | under, 1.0 - _smoothstep(s), 1.0)
+    dw_ds = np.where(inside, -6.0 * s * (1.0 - s), 0.0)
+    ds_dxdot = np.where(over, -1.0, np.where(under, 1.0, 0.0)) / p.band
+    return w, dw_ds * ds_dxdot
 
 
 def stop_coefficients(
@@ -81,6 +119,9 @@ def stop_coefficients(
         unloading_now = ((over > 0.0) & (xdot < 0.0)) | ((under > 0.0) & (xdot > 0.0))
         k = np.where(unloading_now, 0.0, k)
         c = np.where(unloading_now, 0.0, c)
+    elif unloading is Unloading.SMOOTH_ZERO:
+        w = _unloading_weight(x, xdot, p)[0]
+        k, c = k * w, c * w
     return k, c
 
 
@@ -104,24 +145,26 @@ def stop_force(
 
 def stop_force_scalar(
     x: float, xdot: float, k0: float, k1: float, c0: float, c1: float, xmin: float, xmax: float,
-    unloading: Unloading,
+    unloading: Unloading, band: float | None = None,
 ) -> float:
     """The stop law for one coordinate, written case by case as in Eqs 11.1.3 and 11.1.4.
 
     This is the slow, obviously-correct twin of :func:`stop_force` that tests compare it with.
+    ``band`` is the rate band of :attr:`Unloading.SMOOTH_ZERO` [rad/s or m/s].
     """
     if xmin <= x <= xmax:
-        k, c = k0, c0
-    elif x > xmax:
-        if xdot >= 0.0 or unloading is Unloading.ELASTIC:
-            k, c = k0 + k1 * (x - xmax), c0 + c1 * (x - xmax)
-        else:
-            k, c = 0.0, 0.0
-    else:
-        if xdot <= 0.0 or unloading is Unloading.ELASTIC:
-            k, c = k0 + k1 * (xmin - x), c0 + c1 * (xmin - x)
-        else:
-            k, c = 0.0, 0.0
+        return -(k0 * x + c0 * xdot)
+    excess = x - xmax if x > xmax else xmin - x
+    k, c = k0 + k1 * excess, c0 + c1 * excess
+    back = -xdot if x > xmax else xdot  # rate back toward the range
+    if back > 0.0 and unloading is Unloading.ZERO:
+        k, c = 0.0, 0.0
+    elif back > 0.0 and unloading is Unloading.SMOOTH_ZERO:
+        if band is None:
+            raise ValueError("Unloading.SMOOTH_ZERO needs the rate band")
+        s = min(back / band, 1.0)
+        weight = 1.0 - (3.0 * s * s - 2.0 * s * s * s)
+        k, c = k * weight, c * weight
     return -(k * x + c * xdot)
 
 
@@ -139,6 +182,13 @@ def stop_force_derivatives(
     grow = (p.k1 * x + p.c1 * xdot) * slope
     if unloading is Unloading.ZERO:
         grow = np.where(k == 0.0, 0.0, grow)
+    elif unloading is Unloading.SMOOTH_ZERO:
+        # F = -w (k_l x + c_l x') with k = w k_l, c = w c_l: the x' derivative gains the
+        # term of dw/dx'.
+        w, dw = _unloading_weight(x, xdot, p)
+        excess = np.maximum(x - p.xmax, 0.0) + np.maximum(p.xmin - x, 0.0)
+        loaded = (p.k0 + p.k1 * excess) * x + (p.c0 + p.c1 * excess) * xdot
+        return -(k + grow * w), -(c + dw * loaded)
     return -(k + grow), -c
 
 
@@ -217,14 +267,17 @@ class StopLawEvaluator:
         self.n = n
         self.unloading = unloading
         self._zero = unloading is Unloading.ZERO
+        self._smooth = unloading is Unloading.SMOOTH_ZERO
+        self._p = p
         pre = np.zeros(n) if preload is None else np.array(preload, dtype=float).reshape(n)
+        self._pre = pre
         self._table = np.ascontiguousarray(np.vstack([
             np.asarray(getattr(p, k), dtype=float).reshape(n)
             for k in ("k0", "k1", "c0", "c1", "xmin", "xmax")] + [pre]))
         self._out = np.empty(n)
         if jit is None:
             jit = os.environ.get("PINNECK_NUMBA", "") == "1"
-        self._kernel = jit_kernel() if jit else None
+        self._kernel = jit_kernel() if jit and not self._smooth else None
         t = self._table
         idx = np.arange(n)
         mat = np.zeros((2 * n, 2 * n))  # [k0 x + c0 x'; k1 x + c1 x'] = mat @ [x; x']
@@ -246,6 +299,10 @@ class StopLawEvaluator:
         """
         if out is None:
             out = self._out
+        if self._smooth:  # a validation option, not a hot path: the plain vectorised law
+            n = self.n
+            np.add(stop_force(y[:n], y[n:], self._p, self.unloading), self._pre, out=out)
+            return out
         if self._kernel is not None:
             self._kernel(y, self._table, self._zero, out)
             return out

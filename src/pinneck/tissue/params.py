@@ -5,7 +5,7 @@ Format (units are fixed per component kind; see ``docs/tissue.md``)::
     [tissue]
     name = "placeholder"
     status = "placeholder"        # placeholder | literature | calibrated
-    unloading = "elastic"         # elastic | zero (see pinneck.tissue.law.Unloading)
+    unloading = "elastic"         # elastic | zero | smooth_zero (pinneck.tissue.law.Unloading)
 
     [defaults.ry]                 # used by every joint that has an ``ry`` component
     k0 = 20.0                     # N·m/rad   (translations: N/m)
@@ -45,7 +45,7 @@ from pinneck.exceptions import InputError, NotFoundError
 from pinneck.model import COMPONENTS, NeckModel
 from pinneck.muscles import MuscleParams, muscles_from_dict
 from pinneck.seed_tables import SEGMENTS, connection_name
-from pinneck.tissue.law import StopLawArrays, Unloading
+from pinneck.tissue.law import SMOOTH_ZERO_BAND, StopLawArrays, Unloading
 
 PARAMETERS: tuple[str, ...] = ("k0", "k1", "c0", "c1", "xmin", "xmax")
 #: Joints of the bundled models; a tissue file may name these even if a model lacks them.
@@ -122,8 +122,10 @@ class TissueSet:
                 # Joints of other bundled models (the jaw) are fine; anything else is a typo.
                 raise NotFoundError(f"joint (in {self.source}) for tissue", j, known)
         rows = [self.params(c.name, k) for c in model.connections for k in c.components]
-        return StopLawArrays(*(np.array([getattr(r, p) for r in rows], dtype=float)
-                               for p in PARAMETERS))
+        band = np.array([SMOOTH_ZERO_BAND["rotation" if k.startswith("r") else "translation"]
+                         for c in model.connections for k in c.components], dtype=float)
+        cols = {p: np.array([getattr(r, p) for r in rows], dtype=float) for p in PARAMETERS}
+        return StopLawArrays(**cols, band=band)
 
     def to_toml(self) -> str:
         """Serialise back to the TOML format (merged joints; defaults kept)."""
