@@ -12,7 +12,8 @@ Writes, under docs/figures/:
   subject and channel, for the tissue's unloading branch and the other ones;
 - nbdl_unloading.csv: mean overall rating per channel and unloading branch;
 - nbdl_drive_filter.csv: the acceptance ratings and peaks with the T1 drive filtered at
-  CFC 10 (the default) and CFC 60;
+  CFC 10 (the default) and CFC 60, and with the T1 accelerations read in a frame turning
+  with T1 (``t1_frame="t1"``) instead of the lab frame;
 - nbdl_muscles_off.csv: the same tissue with its postural muscles removed (passive only):
   ratings and peaks of the acceptance channels, next to the default's;
 - panjabi_virtual_test.png and panjabi_virtual_test.csv: virtual Panjabi test at every level.
@@ -48,12 +49,13 @@ def with_unloading(tissue: TissueSet, unloading: Unloading) -> TissueSet:
     return replace(tissue, unloading=unloading)
 
 
-def run_all(tissue: TissueSet, model, tests, cfc: float = T1_CFC) -> dict:
+def run_all(tissue: TissueSet, model, tests, cfc: float = T1_CFC, t1_frame: str = "lab"
+            ) -> dict:
     out = {}
     for test in tests:
         t0 = time.perf_counter()
         try:
-            res = run_nbdl(test, model, tissue, cfc=cfc)
+            res = run_nbdl(test, model, tissue, cfc=cfc, t1_frame=t1_frame)
         except IntegrationError as exc:  # reported as a failed run (rating 0)
             print(f"  {test.subject} {tissue.unloading.value}: failed ({exc})", file=sys.stderr)
             out[test.subject] = None
@@ -161,10 +163,11 @@ def main() -> int:
                     + f"; peak {mrows[-1]['model_peak_roty_deg']:.1f} deg")
         _write_csv(OUT / "nbdl_muscles_off.csv", mrows)
     cfc60 = run_all(tissue, model, tests, cfc=60.0)
+    t1frame = run_all(tissue, model, tests, t1_frame="t1")
     frows = []
     for test in tests:
         for label, runs in ((f"CFC {T1_CFC:g} (default)", branches[tissue.unloading]),
-                            ("CFC 60", cfc60)):
+                            ("CFC 60", cfc60), (f"CFC {T1_CFC:g}, T1 frame", t1frame)):
             run = runs[test.subject]
             frows.append({"subject": test.subject, "t1_filter": label, **{
                 c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},

@@ -112,6 +112,33 @@ def test_no_muscles_flag_runs_the_passive_tissue(tmp_path, run_dir) -> None:
         default["peak_head_roty_deg"]["model"], abs=1e-9)
 
 
+def test_t1_frame_reading_rotates_the_drive() -> None:
+    """t1_frame="t1" turns the T1 accelerations by the measured T1 angle: the same magnitude
+    at every sample (unfiltered, so the PCHIP table passes through the samples), the lab
+    values where T1 has not turned, different ones where it has; a bad name is refused."""
+    from pinneck import load_model
+    from pinneck.nbdl import nbdl_motion
+
+    test = load_nbdl(SUBJECT)
+    model = load_model("head_neck", lock="plane")
+    t = test.time_s
+    lab = nbdl_motion(test, model, cfc=None)
+    turned = nbdl_motion(test, model, cfc=None, t1_frame="t1")
+
+    def acc(motion):
+        return np.array([[motion.translation[0].acc(x), motion.translation[2].acc(x)]
+                         for x in t])
+
+    a_lab, a_t1 = acc(lab), acc(turned)
+    np.testing.assert_allclose(np.hypot(*a_t1.T), np.hypot(*a_lab.T), rtol=1e-9, atol=1e-9)
+    still = np.abs(test.t1_rot_y) < 1e-12
+    assert still.any() and (~still).any()
+    np.testing.assert_allclose(a_t1[still], a_lab[still], rtol=0, atol=1e-12)
+    assert np.abs(a_t1 - a_lab).max() > 10.0  # [m/s²]: T1 turns by ~24 deg
+    with pytest.raises(InputError, match="t1_frame"):
+        nbdl_motion(test, model, t1_frame="sensor")
+
+
 def test_floor_matches_the_shipped_provenance() -> None:
     from pinneck.tissue import load_tissue
 

@@ -4,7 +4,9 @@ Drive. The torso is prescribed at T1 (the torso's point at the torso-C7 joint): 
 translation from the measured T1 linear accelerations ``t1_ax_g``, ``t1_az_g`` and the rotation
 about Y from ``t1_roty_deg``. Assumptions (the data do not record them, see
 ``data/nbdl/README.md``): the T1 accelerations are absolute and in the laboratory frame (not in
-a frame turning with T1); the head accelerations likewise. The T1 accelerations are low-pass
+a frame turning with T1); the head accelerations likewise. The other reading of the T1
+channels is offered (``t1_frame="t1"``, ``pinneck nbdl --t1-frame t1``; docs/validation.md
+gives its ratings). The T1 accelerations are low-pass
 filtered with the phaseless SAE J211/1 filter of class CFC 10 (:func:`pinneck.signals.cfc_filter`,
 -3 dB near 17 Hz; not one of J211's standard classes) before they are interpolated. Why: the raw
 T1 channels carry short transients near 100 ms (``t1_az_g`` +108 g / -71 g in 1635, still +88 g
@@ -29,6 +31,7 @@ from dataclasses import asdict
 
 import numpy as np
 
+from pinneck.exceptions import InputError
 from pinneck.excitation import AngleProfile, TorsoMotion, ZeroProfile, acceleration_table
 from pinneck.model import NeckModel
 from pinneck.results import Result
@@ -44,6 +47,8 @@ RESPONSE_COLUMNS: tuple[str, ...] = ("head_roty_deg", "head_alphay_rad_s2", "hea
                                      "head_az_g", "head_x_mm", "head_z_mm")
 #: Channels rated by default (the acceptance channels of issue 3).
 RATED_CHANNELS: tuple[str, ...] = ("head_roty_deg", "head_alphay_rad_s2", "head_ax_g")
+#: Readings of the T1 accelerations' frame (the data do not record it; see nbdl_motion).
+T1_FRAMES: tuple[str, ...] = ("lab", "t1")
 #: Integration options of an NBDL run (BDF, rtol 1e-4, 0.5 ms output = the data's step).
 NBDL_OPTIONS = dict(rtol=1e-4, atol=1e-6, method="BDF")
 
@@ -55,16 +60,29 @@ def t1_point(model: NeckModel) -> tuple[float, float, float]:
     return (x, y, z)
 
 
-def nbdl_motion(test: NbdlTest, model: NeckModel, *, cfc: float | None = T1_CFC) -> TorsoMotion:
-    """Torso motion prescribed at T1 from a test's T1 channels (lab frame assumed).
+def nbdl_motion(test: NbdlTest, model: NeckModel, *, cfc: float | None = T1_CFC,
+                t1_frame: str = "lab") -> TorsoMotion:
+    """Torso motion prescribed at T1 from a test's T1 channels.
 
     Args:
         test: The NBDL test.
         model: Model (gives the T1 point).
         cfc: CFC class of the filter applied to the T1 accelerations [Hz]; ``None``: raw.
+        t1_frame: Frame the T1 accelerations are read in (:data:`T1_FRAMES`): ``"lab"`` (the
+            default assumption) or ``"t1"``, axes turning with T1's measured rotation θ
+            about Y, rotated into the lab as a_x = cos θ a'_x + sin θ a'_z,
+            a_z = −sin θ a'_x + cos θ a'_z (before filtering).
+
+    Raises:
+        InputError: An unknown ``t1_frame``.
     """
+    if t1_frame not in T1_FRAMES:
+        raise InputError("nbdl", "t1_frame", t1_frame, "one of " + ", ".join(T1_FRAMES))
     t = np.asarray(test.time_s)
     ax, az = np.asarray(test.t1_acc_x), np.asarray(test.t1_acc_z)
+    if t1_frame == "t1":
+        th = np.asarray(test.t1_rot_y)
+        ax, az = np.cos(th) * ax + np.sin(th) * az, -np.sin(th) * ax + np.cos(th) * az
     if cfc is not None:
         ax, az = cfc_filter(t, ax, cfc), cfc_filter(t, az, cfc)
     src = test.source
@@ -83,11 +101,14 @@ def options_for(test: NbdlTest, **overrides: float | str) -> IntegrationOptions:
 
 def run_nbdl(test: NbdlTest, model: NeckModel, tissue: TissueSet, *,
              options: IntegrationOptions | None = None, progress: bool = False,
-             cfc: float | None = T1_CFC) -> Result:
-    """Simulate one NBDL test: the torso driven by the test's T1 motion."""
-    motion = nbdl_motion(test, model, cfc=cfc)
+             cfc: float | None = T1_CFC, t1_frame: str = "lab") -> Result:
+    """Simulate one NBDL test: the torso driven by the test's T1 motion (:func:`nbdl_motion`)."""
+    motion = nbdl_motion(test, model, cfc=cfc, t1_frame=t1_frame)
+    frames = ("T1 and head accelerations in the laboratory frame" if t1_frame == "lab" else
+              "T1 accelerations in a frame turning with T1; head accelerations in the "
+              "laboratory frame")
     meta = {"nbdl": {"subject": test.subject, "source": test.source, "t1_cfc_hz": cfc,
-                     "frame_assumption": "T1 and head accelerations in the laboratory frame",
+                     "t1_frame": t1_frame, "frame_assumption": frames,
                      "head_point": "head mass centre"},
             "excitation_subject_file": test.source}
     return simulate(model, tissue, motion, options=options or options_for(test),

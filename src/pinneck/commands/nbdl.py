@@ -23,8 +23,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "nbdl", help="run an NBDL 15 g frontal volunteer test and rate the head response",
         description="Drive the torso at T1 with a subject's measured T1 motion (t1_ax_g, "
         "t1_az_g low-pass filtered by the SAE J211 filter design at CFC 10 and taken in the "
-        "laboratory frame; t1_roty_deg) and compare the head mass centre's response with "
-        "the subject's. Writes "
+        "laboratory frame unless --t1-frame t1; t1_roty_deg) and compare the head mass "
+        "centre's response with the subject's. Writes "
         "DIR/response.csv (time_ms and head_roty_deg, head_alphay_rad_s2, head_ax_g, "
         "head_az_g, head_x_mm, head_z_mm in the input's units and signs; displacements "
         "relative to the sled), DIR/rating.json (ISO/TS 18571 overall, corridor, phase, "
@@ -43,6 +43,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--no-muscles", action="store_true",
                    help="switch off the tissue set's postural muscles ([muscles]): passive "
                    "tissue only")
+    p.add_argument("--t1-frame", choices=("lab", "t1"), default="lab",
+                   help="frame of the T1 accelerations: lab (the default assumption) or t1 "
+                   "(axes turning with the measured T1 rotation)")
     p.add_argument("--lock", default="plane",
                    help="model lock (plane: sagittal only, the default; none: full 3-D)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
@@ -72,7 +75,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.no_muscles:
         tissue = replace(tissue, muscles=None)
     model = load_model("head_neck", lock=None if args.lock == "none" else args.lock)
-    result = run_nbdl(test, model, tissue, progress=not args.quiet)
+    result = run_nbdl(test, model, tissue, progress=not args.quiet, t1_frame=args.t1_frame)
     out = result.save(args.out)
     shutil.copyfile(test.source, out / SUBJECT_COPY)
     resp = model_response(test, result)
@@ -85,6 +88,7 @@ def _run(args: argparse.Namespace) -> int:
     report: dict[str, Any]
     report = {"subject": test.subject, "source": str(test.source), "tissue": tissue.name,
               "unloading": tissue.unloading.value, "muscles": tissue.muscles is not None,
+              "t1_frame": args.t1_frame,
               "head_point": "head mass centre",
               "peak_head_roty_deg": {"model": peak,
                                      "subject": float(np.degrees(np.max(test.head_rot_y)))},
