@@ -217,15 +217,22 @@ def _energy_history(neck: pinneck.NeckModel, tissue: pinneck.TissueSet,
     return np.array(energy)
 
 
+def _free_energy_run(neck: pinneck.NeckModel, tissue: pinneck.TissueSet,
+                     rng: np.random.Generator, *, method: str, rtol: float) -> np.ndarray:
+    """Gravity off, torso at rest, a random initial velocity, 0.1 s: the total energy
+    (kinetic + elastic-branch potential) at every 5 ms output [J]."""
+    v0 = rng.normal(size=neck.nv_neck) * 0.5
+    opts = pinneck.IntegrationOptions(t_end=0.1, rtol=rtol, atol=rtol * 1e-2, method=method,
+                                      dt_out=0.005)
+    res = pinneck.simulate(neck, tissue, TorsoMotion(), options=opts, gravity=False,
+                           initial_velocity=v0)
+    return _energy_history(neck, tissue, res)
+
+
 def test_damping_dissipates(head_neck: pinneck.NeckModel, rng: np.random.Generator) -> None:
     """With dampers on, the total energy never increases (passivity) and does decrease."""
-    tissue = _quiet_tissue(damped=True)
-    v0 = rng.normal(size=head_neck.nv_neck) * 0.5
-    opts = pinneck.IntegrationOptions(t_end=0.1, rtol=1e-9, atol=1e-11, method="BDF",
-                                      dt_out=0.005)
-    res = pinneck.simulate(head_neck, tissue, TorsoMotion(), options=opts, gravity=False,
-                           initial_velocity=v0)
-    energy = _energy_history(head_neck, tissue, res)
+    energy = _free_energy_run(head_neck, _quiet_tissue(damped=True), rng, method="BDF",
+                              rtol=1e-9)
     assert np.all(np.diff(energy) <= 1e-7 * energy[0])
     assert energy[-1] < 0.9 * energy[0]
 
@@ -238,13 +245,8 @@ def test_smooth_zero_unloading_dissipates(rng: np.random.Generator) -> None:
 
     from pinneck.tissue import Unloading
 
-    neck = pinneck.load_model("head_neck", lock="plane")
     tissue = replace(_quiet_tissue(damped=False), unloading=Unloading.SMOOTH_ZERO)
-    v0 = rng.normal(size=neck.nv_neck) * 0.5
-    opts = pinneck.IntegrationOptions(t_end=0.1, rtol=1e-10, atol=1e-12, method="DOP853",
-                                      dt_out=0.005)
-    res = pinneck.simulate(neck, tissue, TorsoMotion(), options=opts, gravity=False,
-                           initial_velocity=v0)
-    energy = _energy_history(neck, tissue, res)
+    energy = _free_energy_run(pinneck.load_model("head_neck", lock="plane"), tissue, rng,
+                              method="DOP853", rtol=1e-10)
     assert np.all(np.diff(energy) <= 1e-8 * energy[0])
     assert energy[-1] < (1 - 1e-3) * energy[0]
