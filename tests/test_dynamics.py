@@ -237,13 +237,19 @@ def test_damping_dissipates(head_neck: pinneck.NeckModel, rng: np.random.Generat
     assert energy[-1] < 0.9 * energy[0]
 
 
-def test_smooth_zero_unloading_dissipates(rng: np.random.Generator) -> None:
+def test_smooth_zero_unloading_dissipates(rng: np.random.Generator,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
     """SMOOTH_ZERO with the dampers off: kinetic + elastic-branch potential energy never
     increases (dE/dt = x' F_elastic (w - 1) <= 0 beyond a stop moving back, 0 elsewhere) and
-    does decrease once the stops are crossed."""
+    does decrease once the stops are crossed. True for any band; a wide one (5 rad/s,
+    0.1 m/s) keeps this explicit tight-tolerance run short."""
     from dataclasses import replace
 
     from pinneck.tissue import Unloading
+    from pinneck.tissue.law import SMOOTH_ZERO_BAND
+
+    monkeypatch.setitem(SMOOTH_ZERO_BAND, "rotation", 5.0)
+    monkeypatch.setitem(SMOOTH_ZERO_BAND, "translation", 0.1)
 
     tissue = replace(_quiet_tissue(damped=False), unloading=Unloading.SMOOTH_ZERO)
     energy = _free_energy_run(pinneck.load_model("head_neck", lock="plane"), tissue, rng,

@@ -48,9 +48,12 @@ class Unloading(StrEnum):
 
 
 #: Rate band of :attr:`Unloading.SMOOTH_ZERO` over which k and c fall to 0:
-#: rotations [rad/s], translations [m/s]. Chosen as the narrowest that the BDF integrator
-#: gets through an NBDL run in about 10 s (0.5 rad/s and 0.01 m/s did not finish in 300 s).
-SMOOTH_ZERO_BAND: dict[str, float] = {"rotation": 5.0, "translation": 0.1}
+#: rotations [rad/s], translations [m/s]. Small enough that the NBDL ratings no longer depend
+#: on it (subject 1635, rotation / angular acceleration / ax: 0.849 / 0.573 / 0.673 at
+#: 0.05 rad/s and 1 mm/s, 0.849 / 0.574 / 0.670 at a tenth of that; 0.850 / 0.635 / 0.694 at
+#: 5 rad/s and 0.1 m/s, which is a blend with ELASTIC); an NBDL run then takes about 3 s and
+#: 20 000 right-hand sides.
+SMOOTH_ZERO_BAND: dict[str, float] = {"rotation": 0.05, "translation": 0.001}
 
 
 @dataclass(frozen=True)
