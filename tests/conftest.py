@@ -28,6 +28,15 @@ def rng() -> np.random.Generator:
     return np.random.default_rng(20261214)
 
 
+@pytest.fixture(autouse=True)
+def _seed_pinocchio() -> None:
+    """pin.randomConfiguration draws from Pinocchio's own generator: seed it per test, so a
+    test sees the same configurations whatever ran before it."""
+    import pinocchio as pin
+
+    pin.seed(20261214)
+
+
 def scaled_error(actual: np.ndarray, expected: np.ndarray, *, atol: float, rtol: float) -> float:
     """max |actual - expected| / (atol + rtol |expected|): <= 1 means within tolerance."""
     actual = np.asarray(actual, dtype=float)

@@ -19,12 +19,16 @@ LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 MUSCLES = MuscleParams(kp=400.0, kd=15.0, max_moment=30.0, axes=("x", "y", "z"))
 
 
-def _random_state(neck: pinneck.NeckModel, rng: np.random.Generator
-                  ) -> tuple[np.ndarray, np.ndarray]:
-    q = pin.randomConfiguration(neck.model, -0.2 * np.ones(neck.model.nq),
-                                0.2 * np.ones(neck.model.nq))
-    v = rng.normal(size=neck.model.nv)
-    return q, v
+def _random_state(neck: pinneck.NeckModel, rng: np.random.Generator, *, spread: float = 0.2,
+                  rate: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """A seeded state: torso anywhere (unit quaternion), neck coordinates uniform in
+    ±spread [m, rad], every rate normal with sd ``rate`` [m/s, rad/s]."""
+    q = pin.neutral(neck.model)
+    q[:3] = rng.uniform(-0.2, 0.2, 3)
+    quat = rng.normal(size=4)
+    q[3:7] = quat / np.linalg.norm(quat)
+    q[7:] = rng.uniform(-spread, spread, neck.model.nq - 7)
+    return q, rng.normal(size=neck.model.nv) * rate
 
 
 @pytest.mark.parametrize("name", ["head_neck", "head_neck_jaw"])
@@ -62,14 +66,16 @@ def test_generalized_forces_equal_an_external_couple_in_aba(name: str, rng: np.r
 
 def test_derivatives_match_finite_differences(head_neck: pinneck.NeckModel,
                                               rng: np.random.Generator) -> None:
-    """d/dv is exact anywhere; d/dq is exact at the upright reference at rest (central
-    differences, step 1e-6: truncation error ~1e-12 relative)."""
+    """d/dv is exact anywhere; d/dq is exact at the upright reference at rest. Central
+    differences, step 1e-6: truncation error ~1e-12 relative, rounding ~1e-16 x |F| / h
+    (|F| <= 30 N·m: ~3e-9 absolute, hence the 1e-8 floor). The state is drawn near upright
+    with moderate rates so that the tanh is not saturated (its slope is what is tested)."""
     model = head_neck.model
     muscles = MuscleForces(model, head_neck.body("head").frame_id, pin.neutral(model)[:7],
                            MUSCLES)
     tq, tv = pin.neutral(model)[:7], np.zeros(6)
     n = head_neck.nv_neck
-    q, v = _random_state(head_neck, rng)
+    q, v = _random_state(head_neck, rng, spread=0.02, rate=0.2)
     states = [(q[7:], v[6:], "dv"), (np.zeros(n), np.zeros(n), "both")]
     h = 1e-6
     for qn, vn, which in states:
@@ -77,12 +83,14 @@ def test_derivatives_match_finite_differences(head_neck: pinneck.NeckModel,
         fd_v = np.column_stack([(muscles.forces(tq, tv, qn, vn + h * e)
                                  - muscles.forces(tq, tv, qn, vn - h * e)) / (2 * h)
                                 for e in np.eye(n)])
-        np.testing.assert_allclose(dv, fd_v, rtol=0, atol=1e-6 * np.abs(fd_v).max())
+        assert np.abs(fd_v).max() > 1.0  # not saturated: a real slope [N·m·s/rad]
+        np.testing.assert_allclose(dv, fd_v, rtol=0, atol=1e-6 * np.abs(fd_v).max() + 1e-8)
         if which == "both":
             fd_q = np.column_stack([(muscles.forces(tq, tv, qn + h * e, vn)
                                      - muscles.forces(tq, tv, qn - h * e, vn)) / (2 * h)
                                     for e in np.eye(n)])
-            np.testing.assert_allclose(dq, fd_q, rtol=0, atol=1e-6 * np.abs(fd_q).max())
+            np.testing.assert_allclose(dq, fd_q, rtol=0,
+                                       atol=1e-6 * np.abs(fd_q).max() + 1e-8)
 
 
 def test_zero_gains_give_the_passive_run(tissue: pinneck.TissueSet) -> None:
