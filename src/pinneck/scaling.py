@@ -31,7 +31,6 @@ equal at corresponding times. Gravity (9.81 m/s² for every size) breaks that un
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -42,6 +41,7 @@ from pinneck.helmet import read_urdf, write_urdf
 from pinneck.model import resolve_urdf
 from pinneck.tissue import TissueSet, load_tissue
 from pinneck.tissue.params import PARAMETERS, ComponentParams
+from pinneck.tomlfile import read_toml
 
 #: Hybrid III family sizes: (stature [m], mass [kg], source). 50M and 5F: NHTSA, "Hybrid III
 #: 50th Percentile Male" and "Hybrid III 5th Percentile Female" pages (69.0 in, 172.3 lb; 59.1
@@ -155,12 +155,7 @@ def read_segment_factors(path: str | Path) -> dict[str, tuple[float, float]]:
         Link name -> (length factor, mass factor), both relative to the reference model.
     """
     p = Path(path)
-    if not p.is_file():
-        raise InputError("scale", "segment-factors", str(p), "an existing TOML file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(p, None, "invalid TOML", str(exc)) from None
+    data = read_toml(p, source="scale", key="segment-factors")
     out = {}
     for link, table in data.items():
         if not isinstance(table, dict) or set(table) - {"length", "mass"}:

@@ -10,7 +10,6 @@ file, the key, the value and what is allowed. Relative paths are relative to the
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from importlib.resources import files
@@ -35,6 +34,7 @@ from pinneck.results import Result
 from pinneck.seed_tables import STANDARD_GRAVITY
 from pinneck.simulate import IntegrationOptions, simulate
 from pinneck.tissue import DEFAULT_TISSUE, TissueSet, Unloading, load_tissue
+from pinneck.tomlfile import read_toml
 
 _SECTIONS = {"name", "description", "model", "tissue", "excitation", "integration",
              "simulation"}
@@ -282,10 +282,5 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file."""
     p = Path(path)
-    if not p.is_file():
-        raise InputError("scenario", "file", str(p), "an existing TOML file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(p, None, "invalid TOML", str(exc)) from None
+    data = read_toml(p, source="scenario", key="file")
     return scenario_from_dict(data, source=str(p), base=p.parent.resolve())

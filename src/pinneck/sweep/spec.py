@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from pinneck.exceptions import InputError
+from pinneck.tomlfile import parse_toml_file, read_toml
 
 TISSUE_PREFIX = "tissue_scale."
 _TISSUE_PARAMS = {"k0": ("k0",), "k1": ("k1",), "c0": ("c0",), "c1": ("c1",),
@@ -256,12 +257,7 @@ def load_sweep(path: str | Path) -> Sweep:
         InputError: A bad key or value; the message names the file and the key.
     """
     p = Path(path)
-    if not p.is_file():
-        raise InputError("sweep", "file", str(p), "an existing TOML file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(p, None, "invalid TOML", str(exc)) from None
+    data = read_toml(p, source="sweep", key="file")
     return sweep_from_dict(data, source=str(p), base_dir=p.parent.resolve())
 
 
@@ -283,10 +279,7 @@ def sweep_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
     spath = Path(scen) if Path(scen).is_absolute() else base_dir / scen
     if not spath.is_file():
         raise InputError(source, "sweep.scenario", scen, f"an existing file (looked for {spath})")
-    try:
-        base = tomllib.loads(spath.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(spath, None, "invalid TOML", str(exc)) from None
+    base = parse_toml_file(spath)
     overrides = data.get("overrides", {})
     if not isinstance(overrides, Mapping):
         raise InputError(source, "overrides", overrides, "a table of dotted keys")

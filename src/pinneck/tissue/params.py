@@ -32,7 +32,6 @@ Joints are named as in the URDF (``torso_c7`` ... ``c1_head``, ``head_jaw``); co
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib.resources import files
@@ -46,6 +45,7 @@ from pinneck.model import COMPONENTS, NeckModel
 from pinneck.muscles import MuscleParams, muscles_from_dict
 from pinneck.seed_tables import SEGMENTS, connection_name
 from pinneck.tissue.law import SMOOTH_ZERO_BAND, StopLawArrays, Unloading
+from pinneck.tomlfile import read_toml
 
 PARAMETERS: tuple[str, ...] = ("k0", "k1", "c0", "c1", "xmin", "xmax")
 #: Joints of the bundled models; a tissue file may name these even if a model lacks them.
@@ -251,10 +251,4 @@ def load_tissue(name_or_path: str | Path = DEFAULT_TISSUE) -> TissueSet:
         p = Path(str(files("pinneck") / "data" / "tissue" / f"{name_or_path}.toml"))
         if not p.is_file():
             raise NotFoundError("bundled tissue set", str(name_or_path), bundled_tissues())
-    if not p.is_file():
-        raise InputError("tissue", "file", str(p), "an existing TOML file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(p, None, "invalid TOML", str(exc)) from None
-    return tissue_from_dict(data, source=str(p))
+    return tissue_from_dict(read_toml(p, source="tissue", key="file"), source=str(p))
