@@ -140,12 +140,13 @@ class MuscleForces:
         self._v = np.zeros(model.nv)
 
     def _state(self, torso_q: np.ndarray, torso_v: np.ndarray, qn: np.ndarray,
-               vn: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The head's rotation e from upright [rad] and its world angular Jacobian.
+               vn: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The head's rotation e from upright [rad], angular velocity w [rad/s], Jacobian.
 
         Returns:
-            e, shape (3,) (world frame), and the Jacobian with respect to all coordinates,
-            shape (3, 6 + n) (a view of ``data.J`` when every joint supports the head).
+            e and w, shape (3,) each (world frame), and the world angular Jacobian with
+            respect to all coordinates, shape (3, 6 + n) (a view of ``data.J`` when every
+            joint supports the head).
         """
         q, v = self._q, self._v
         q[:7] = torso_q
@@ -158,14 +159,14 @@ class MuscleForces:
         if self._off.size:
             jac = jac.copy()
             jac[:, self._off] = 0.0
-        return pin.log3(data.oMi[self._joint].rotation @ self._r0_t), jac
+        return pin.log3(data.oMi[self._joint].rotation @ self._r0_t), jac @ v, jac
 
-    def _drive(self, e: np.ndarray, jac: np.ndarray) -> list[tuple[int, float, float]]:
+    def _drive(self, e: np.ndarray, w: np.ndarray) -> list[tuple[int, float, float]]:
         """Per active axis: (axis, moment M_i [N·m], tanh slope 1 - tanh² [-])."""
         p = self.params
         out = []
         for i in self._axes:
-            u = p.kp * float(e[i]) + p.kd * float(jac[i] @ self._v)
+            u = p.kp * float(e[i]) + p.kd * float(w[i])
             th = math.tanh(u / p.max_moment)
             out.append((int(i), -p.max_moment * th, 1.0 - th * th))
         return out
@@ -173,17 +174,17 @@ class MuscleForces:
     def moment(self, torso_q: np.ndarray, torso_v: np.ndarray, qn: np.ndarray,
                vn: np.ndarray) -> np.ndarray:
         """Muscle moment on the head, world frame, shape (3,) [N·m]."""
-        e, jac = self._state(torso_q, torso_v, qn, vn)
+        e, w, _ = self._state(torso_q, torso_v, qn, vn)
         out = np.zeros(3)
-        for i, m, _ in self._drive(e, jac):
+        for i, m, _ in self._drive(e, w):
             out[i] = m
         return out
 
     def forces(self, torso_q: np.ndarray, torso_v: np.ndarray, qn: np.ndarray,
                vn: np.ndarray) -> np.ndarray:
         """Generalized forces J_w^T M on the neck coordinates, shape (n,) [N, N·m]."""
-        e, jac = self._state(torso_q, torso_v, qn, vn)
-        drive = self._drive(e, jac)
+        e, w, jac = self._state(torso_q, torso_v, qn, vn)
+        drive = self._drive(e, w)
         i, m, _ = drive[0]
         out = m * jac[i, 6:]
         for i, m, _ in drive[1:]:
@@ -199,10 +200,10 @@ class MuscleForces:
         it feeds the implicit integrator's Newton iteration, whose error control does not
         depend on it.
         """
-        e, jac = self._state(torso_q, torso_v, qn, vn)
+        e, w, jac = self._state(torso_q, torso_v, qn, vn)
         n = self.n
         tau, gram = np.zeros(n), np.zeros((n, n))
-        for i, m, slope in self._drive(e, jac):
+        for i, m, slope in self._drive(e, w):
             row = jac[i, 6:]
             tau += m * row
             gram += slope * np.outer(row, row)

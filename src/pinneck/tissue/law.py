@@ -180,20 +180,18 @@ def stop_force_derivatives(
     e the excess over the stop, so dF/dx = -(k + (k1 x + c1 x') de/dx) and dF/dx' = -c, where
     de/dx is +1 beyond xmax, -1 beyond xmin and 0 inside. Used for the integrators' Jacobian.
     """
-    k, c = stop_coefficients(x, xdot, p, unloading)
     slope = np.where(x > p.xmax, 1.0, 0.0) - np.where(x < p.xmin, 1.0, 0.0)
     grow = (p.k1 * x + p.c1 * xdot) * slope
+    if unloading is Unloading.SMOOTH_ZERO:
+        # F = -w (k_l x + c_l x') with (k_l, c_l) the loading values: the x' derivative
+        # gains the term of dw/dx'.
+        k_l, c_l = stop_coefficients(x, xdot, p, Unloading.ELASTIC)
+        w, dw = _unloading_weight(x, xdot, p)
+        return -(k_l + grow) * w, -(c_l * w + dw * (k_l * x + c_l * xdot))
+    k, c = stop_coefficients(x, xdot, p, unloading)
     if unloading is Unloading.ZERO:
         grow = np.where(k == 0.0, 0.0, grow)
-    elif unloading is Unloading.SMOOTH_ZERO:
-        # F = -w (k_l x + c_l x') with k = w k_l, c = w c_l: the x' derivative gains the
-        # term of dw/dx'.
-        w, dw = _unloading_weight(x, xdot, p)
-        excess = np.maximum(x - p.xmax, 0.0) + np.maximum(p.xmin - x, 0.0)
-        loaded = (p.k0 + p.k1 * excess) * x + (p.c0 + p.c1 * excess) * xdot
-        return -(k + grow * w), -(c + dw * loaded)
     return -(k + grow), -c
-
 
 
 def _stop_kernel_py(y: np.ndarray, table: np.ndarray, zero: bool, out: np.ndarray) -> None:
