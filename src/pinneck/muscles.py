@@ -141,12 +141,13 @@ class MuscleForces:
 
     def _state(self, torso_q: np.ndarray, torso_v: np.ndarray, qn: np.ndarray,
                vn: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The head's rotation e from upright [rad], angular velocity w [rad/s], Jacobian.
+        """The head's rotation e from upright [rad], its world angular Jacobian, and v.
 
         Returns:
-            e and w, shape (3,) each (world frame), and the world angular Jacobian with
-            respect to all coordinates, shape (3, 6 + n) (a view of ``data.J`` when every
-            joint supports the head).
+            e, shape (3,) (world frame); the world angular Jacobian with respect to all
+            coordinates, shape (3, 6 + n) (a view of ``data.J`` when every joint supports
+            the head); and the full velocity vector v, shape (6 + n,), so that the head's
+            angular velocity about axis i is ``jac[i] @ v`` [rad/s].
         """
         q, v = self._q, self._v
         q[:7] = torso_q
@@ -159,14 +160,15 @@ class MuscleForces:
         if self._off.size:
             jac = jac.copy()
             jac[:, self._off] = 0.0
-        return pin.log3(data.oMi[self._joint].rotation @ self._r0_t), jac @ v, jac
+        return pin.log3(data.oMi[self._joint].rotation @ self._r0_t), jac, v
 
-    def _drive(self, e: np.ndarray, w: np.ndarray) -> list[tuple[int, float, float]]:
+    def _drive(self, e: np.ndarray, jac: np.ndarray, v: np.ndarray
+               ) -> list[tuple[int, float, float]]:
         """Per active axis: (axis, moment M_i [N·m], tanh slope 1 - tanh² [-])."""
         p = self.params
         out = []
         for i in self._axes:
-            u = p.kp * float(e[i]) + p.kd * float(w[i])
+            u = p.kp * float(e[i]) + p.kd * float(jac[i] @ v)
             th = math.tanh(u / p.max_moment)
             out.append((int(i), -p.max_moment * th, 1.0 - th * th))
         return out
@@ -174,17 +176,17 @@ class MuscleForces:
     def moment(self, torso_q: np.ndarray, torso_v: np.ndarray, qn: np.ndarray,
                vn: np.ndarray) -> np.ndarray:
         """Muscle moment on the head, world frame, shape (3,) [N·m]."""
-        e, w, _ = self._state(torso_q, torso_v, qn, vn)
+        e, jac, v = self._state(torso_q, torso_v, qn, vn)
         out = np.zeros(3)
-        for i, m, _ in self._drive(e, w):
+        for i, m, _ in self._drive(e, jac, v):
             out[i] = m
         return out
 
     def forces(self, torso_q: np.ndarray, torso_v: np.ndarray, qn: np.ndarray,
                vn: np.ndarray) -> np.ndarray:
         """Generalized forces J_w^T M on the neck coordinates, shape (n,) [N, N·m]."""
-        e, w, jac = self._state(torso_q, torso_v, qn, vn)
-        drive = self._drive(e, w)
+        e, jac, v = self._state(torso_q, torso_v, qn, vn)
+        drive = self._drive(e, jac, v)
         i, m, _ = drive[0]
         out = m * jac[i, 6:]
         for i, m, _ in drive[1:]:
@@ -200,10 +202,10 @@ class MuscleForces:
         it feeds the implicit integrator's Newton iteration, whose error control does not
         depend on it.
         """
-        e, w, jac = self._state(torso_q, torso_v, qn, vn)
+        e, jac, v = self._state(torso_q, torso_v, qn, vn)
         n = self.n
         tau, gram = np.zeros(n), np.zeros((n, n))
-        for i, m, slope in self._drive(e, w):
+        for i, m, slope in self._drive(e, jac, v):
             row = jac[i, 6:]
             tau += m * row
             gram += slope * np.outer(row, row)
