@@ -67,6 +67,19 @@ def run_all(tissue: TissueSet, model, tests, cfc: float = T1_CFC, t1_frame: str 
     return out
 
 
+def acceptance_rows(tests, label_key: str, variants: dict[str, dict]) -> list[dict]:
+    """One row per subject and variant: the acceptance ratings and the peak head rotation."""
+    rows = []
+    for test in tests:
+        for label, runs in variants.items():
+            run = runs[test.subject]
+            rows.append({"subject": test.subject, label_key: label, **{
+                c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},
+                "model_peak_roty_deg": float(run["response"]["head_roty_deg"].max())
+                if run else float("nan")})
+    return rows
+
+
 def kinematics_figure(tests, runs, path: Path) -> None:
     fig, axes = plt.subplots(4, 1, figsize=(7, 12.5), sharex=True)
     for k, test in enumerate(tests):
@@ -149,30 +162,17 @@ def main() -> int:
                   f"{row['model_peak_roty_deg']:.1f} deg")
     if tissue.muscles is not None:
         passive = run_all(replace(tissue, muscles=None), model, tests)
-        mrows = []
-        for test in tests:
-            for label, runs in (("default", branches[tissue.unloading]),
-                                ("muscles off", passive)):
-                run = runs[test.subject]
-                mrows.append({"tissue": label, "subject": test.subject, **{
-                    c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},
-                    "model_peak_roty_deg": float(run["response"]["head_roty_deg"].max())
-                    if run else float("nan")})
-                print(f"  {label:11s} {test.subject}: " + ", ".join(
-                    f"{c} {mrows[-1][c]:.3f}" for c in ACCEPT)
-                    + f"; peak {mrows[-1]['model_peak_roty_deg']:.1f} deg")
+        mrows = acceptance_rows(tests, "tissue", {"default": branches[tissue.unloading],
+                                                  "muscles off": passive})
+        for row in mrows:
+            print(f"  {row['tissue']:11s} {row['subject']}: " + ", ".join(
+                f"{c} {row[c]:.3f}" for c in ACCEPT)
+                + f"; peak {row['model_peak_roty_deg']:.1f} deg")
         _write_csv(OUT / "nbdl_muscles_off.csv", mrows)
-    cfc60 = run_all(tissue, model, tests, cfc=60.0)
-    t1frame = run_all(tissue, model, tests, t1_frame="t1")
-    frows = []
-    for test in tests:
-        for label, runs in ((f"CFC {T1_CFC:g} (default)", branches[tissue.unloading]),
-                            ("CFC 60", cfc60), (f"CFC {T1_CFC:g}, T1 frame", t1frame)):
-            run = runs[test.subject]
-            frows.append({"subject": test.subject, "t1_filter": label, **{
-                c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},
-                "model_peak_roty_deg": float(run["response"]["head_roty_deg"].max())
-                if run else float("nan")})
+    frows = acceptance_rows(tests, "t1_filter", {
+        f"CFC {T1_CFC:g} (default)": branches[tissue.unloading],
+        "CFC 60": run_all(tissue, model, tests, cfc=60.0),
+        f"CFC {T1_CFC:g}, T1 frame": run_all(tissue, model, tests, t1_frame="t1")})
     _write_csv(OUT / "nbdl_drive_filter.csv", frows)
     pj = virtual_test(tissue)
     plot_virtual_test(pj, OUT / "panjabi_virtual_test.png")
