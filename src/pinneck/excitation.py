@@ -27,6 +27,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly
 
 from pinneck.exceptions import InputError
+from pinneck.signals import first_backward_step
 
 
 class FastPoly:
@@ -239,9 +240,9 @@ def check_table(time_s: np.ndarray, values: np.ndarray, *, source: str,
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
         bad = int(np.flatnonzero(~(np.isfinite(t) & np.isfinite(y)))[0])
         raise InputError(source, key, f"non-finite value at row {bad}", "finite numbers")
-    if np.any(np.diff(t) <= 0):
-        bad = int(np.flatnonzero(np.diff(t) <= 0)[0]) + 1
-        raise InputError(source, key, f"time {t[bad]} at row {bad} after {t[bad - 1]}",
+    back = first_backward_step(t)
+    if back is not None:
+        raise InputError(source, key, f"time {t[back]} at row {back} after {t[back - 1]}",
                          "strictly increasing times")
     if t[0] < 0:
         raise InputError(source, key, f"first time {t[0]}", "times >= 0 s")

@@ -86,6 +86,37 @@ class CFCCoefficients:
         return np.array([self.a0, self.a1, self.a2]), np.array([1.0, -self.b1, -self.b2])
 
 
+def first_backward_step(t: NDArray[np.float64]) -> int | None:
+    """Index k of the first sample that does not come after the one before it, or None.
+
+    Args:
+        t: Sample times, shape (N,).
+
+    Returns:
+        The smallest k >= 1 with ``t[k] <= t[k - 1]``, or None if ``t`` strictly increases.
+    """
+    back = np.flatnonzero(np.diff(t) <= 0.0)
+    return int(back[0]) + 1 if back.size else None
+
+
+def first_uneven_step(t: NDArray[np.float64], rtol: float = UNIFORM_RTOL
+                      ) -> tuple[int, float] | None:
+    """The first step off the median sample period by more than ``rtol`` of it, or None.
+
+    Args:
+        t: Strictly increasing sample times, shape (N,), N >= 2.
+        rtol: Relative tolerance on each step [-].
+
+    Returns:
+        ``(k, median_step)`` with k >= 1 the sample that ends the first uneven step
+        ``t[k] - t[k - 1]``, or None if every step is within tolerance.
+    """
+    steps = np.diff(t)
+    step = float(np.median(steps))
+    off = np.flatnonzero(np.abs(steps - step) > rtol * step)
+    return (int(off[0]) + 1, step) if off.size else None
+
+
 def check_time(
     time_s: ArrayLike, *, name: str = "time_s", min_samples: int = 2, uniform: bool = True
 ) -> NDArray[np.float64]:
@@ -112,24 +143,21 @@ def check_time(
     bad = np.flatnonzero(~np.isfinite(t))
     if bad.size:
         raise InputError(name, f"sample {bad[0]}", float(t[bad[0]]), "finite times [s]")
-    dt = np.diff(t)
-    back = np.flatnonzero(dt <= 0.0)
-    if back.size:
-        i = int(back[0]) + 1
+    i = first_backward_step(t)
+    if i is not None:
         raise InputError(
             name, f"sample {i}", float(t[i]),
             f"strictly increasing times (sample {i - 1} is {float(t[i - 1])!r})",
         )
-    if uniform and dt.size > 1:
-        step = float(np.median(dt))
-        off = np.flatnonzero(np.abs(dt - step) > UNIFORM_RTOL * step)
-        if off.size:
-            i = int(off[0])
-            raise InputError(
-                name, f"step {i} ({float(t[i])!r} to {float(t[i + 1])!r})", float(dt[i]),
-                f"a constant sample period of {step!r} s (within {UNIFORM_RTOL:.1%}); "
-                "resample the record first",
-            )
+    uneven = first_uneven_step(t) if uniform and t.size > 2 else None
+    if uneven is not None:
+        k, step = uneven
+        raise InputError(
+            name, f"step {k - 1} ({float(t[k - 1])!r} to {float(t[k])!r})",
+            float(t[k] - t[k - 1]),
+            f"a constant sample period of {step!r} s (within {UNIFORM_RTOL:.1%}); "
+            "resample the record first",
+        )
     return t
 
 

@@ -83,6 +83,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pinneck.exceptions import InputError
+from pinneck.signals import UNIFORM_RTOL, first_backward_step, first_uneven_step
 
 __all__ = [
     "A0",
@@ -134,8 +135,6 @@ MIN_SAMPLES: int = 12
 #: Most samples on the 10 kHz grid (3 s); the DTW band holds 0.2 N² bytes.
 MAX_SAMPLES: int = 30_000
 
-#: Relative tolerance of a uniform time step.
-_STEP_RTOL = 1.0e-3
 #: Correlations closer than this to the best one are ties [-].
 _RHO_TIE = 1.0e-12
 #: A segment whose standard deviation is below this fraction of the curve's largest
@@ -292,27 +291,24 @@ def _check_finite(name: str, values: NDArray[np.float64]) -> None:
 
 def _check_time(t: NDArray[np.float64]) -> float:
     """Check that time increases strictly in uniform steps; return the step [s]."""
-    steps = np.diff(t)
-    bad = np.flatnonzero(steps <= 0.0)
-    if bad.size:
-        k = int(bad[0]) + 1
+    k = first_backward_step(t)
+    if k is not None:
         raise InputError(
             "time",
             f"index {k}",
             float(t[k]),
             f"strictly increasing values (time[{k - 1}] = {float(t[k - 1])!r})",
         )
-    step = float(np.median(steps))
-    bad = np.flatnonzero(np.abs(steps - step) > _STEP_RTOL * step)
-    if bad.size:
-        k = int(bad[0]) + 1
+    uneven = first_uneven_step(t)
+    if uneven is not None:
+        k, step = uneven
         raise InputError(
             "time",
             f"time[{k}] - time[{k - 1}]",
-            float(steps[k - 1]),
-            f"uniform steps of {step:.6g} s (±{_STEP_RTOL:.1%})",
+            float(t[k] - t[k - 1]),
+            f"uniform steps of {step:.6g} s (±{UNIFORM_RTOL:.1%})",
         )
-    return step
+    return float(np.median(np.diff(t)))
 
 
 def _interval(

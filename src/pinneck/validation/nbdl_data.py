@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pinneck.exceptions import InputError, NotFoundError
 from pinneck.seed_tables import STANDARD_GRAVITY
+from pinneck.signals import UNIFORM_RTOL, first_backward_step, first_uneven_step
 from pinneck.validation._common import _DEG, _frozen, _number, _read_path
 
 __all__ = [
@@ -103,8 +104,6 @@ NBDL_COLUMNS: tuple[str, ...] = (NBDL_TIME_COLUMN, *(c.column for c in NBDL_CHAN
 
 _NBDL_BY_NAME: Mapping[str, NbdlChannel] = MappingProxyType({c.name: c for c in NBDL_CHANNELS})
 _NBDL_FILE = re.compile(r"^subject-(?P<id>.+)\.csv$")
-#: Relative tolerance of a uniform time step.
-_STEP_RTOL = 1.0e-3
 
 
 @dataclass(frozen=True, eq=False)
@@ -294,26 +293,23 @@ def _check_times(
     times: NDArray[np.float64], lines: list[int], source: str, column: str, unit: str
 ) -> None:
     """Check that times increase strictly in uniform steps; ``lines``: each row's line."""
-    steps = np.diff(times)
-    bad = np.flatnonzero(steps <= 0.0)
-    if bad.size:
-        k = int(bad[0]) + 1
+    k = first_backward_step(times)
+    if k is not None:
         raise InputError(
             source,
             f"{column}, line {lines[k]}",
             float(times[k]),
             f"strictly increasing times (line {lines[k - 1]}: {float(times[k - 1])!r} {unit})",
         )
-    step = float(np.median(steps))
-    bad = np.flatnonzero(np.abs(steps - step) > _STEP_RTOL * step)
-    if bad.size:
-        k = int(bad[0]) + 1
+    uneven = first_uneven_step(times)
+    if uneven is not None:
+        k, step = uneven
         raise InputError(
             source,
             f"{column}, line {lines[k]}",
             float(times[k]),
-            f"uniform time steps of {step!r} {unit} (±{_STEP_RTOL:.1%}); the step from "
-            f"line {lines[k - 1]} is {float(steps[k - 1])!r} {unit}",
+            f"uniform time steps of {step!r} {unit} (±{UNIFORM_RTOL:.1%}); the step from "
+            f"line {lines[k - 1]} is {float(times[k] - times[k - 1])!r} {unit}",
         )
 
 
