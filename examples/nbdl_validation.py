@@ -2,7 +2,7 @@
 
 Run from the repository root (about 2 minutes):
 
-    /work/venv/bin/python examples/nbdl_validation.py
+    python examples/nbdl_validation.py
 
 Writes, under docs/figures/:
 - nbdl_head_kinematics.png: head angular acceleration, angular velocity and angular
@@ -16,6 +16,9 @@ Writes, under docs/figures/:
   with T1 (``t1_frame="t1"``) instead of the lab frame;
 - nbdl_muscles_off.csv: the same tissue with its postural muscles removed (passive only):
   ratings and peaks of the acceptance channels, next to the default's;
+- nbdl_timing.csv: a diagnostic, not a model variant: the acceptance ratings of the default
+  model's curves shifted later by 0, 3, 6 and 9 ms, with the time the head passes 5 deg of
+  flexion (model and subject); it measures how early the model's head turns;
 - panjabi_virtual_test.png and panjabi_virtual_test.csv: virtual Panjabi test at every level.
 """
 
@@ -43,6 +46,10 @@ from pinneck.validation import bundled_nbdl_subjects, load_nbdl
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "figures"
 ACCEPT = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65, "head_ax_g": 0.65}
+#: Shifts of the model's curves in the timing diagnostic [ms].
+DELAYS_MS = (0.0, 3.0, 6.0, 9.0)
+#: Head flexion that marks the onset of the head's turn [deg].
+ONSET_DEG = 5.0
 
 
 def with_unloading(tissue: TissueSet, unloading: Unloading) -> TissueSet:
@@ -77,6 +84,34 @@ def acceptance_rows(tests, label_key: str, variants: dict[str, dict]) -> list[di
                 c: run["ratings"][c].overall if run else "failed" for c in ACCEPT},
                 "model_peak_roty_deg": float(run["response"]["head_roty_deg"].max())
                 if run else float("nan")})
+    return rows
+
+
+def delayed(resp: dict, delay_ms: float) -> dict:
+    """The response with every curve shifted later by ``delay_ms``, held at its start value."""
+    t = resp["time_ms"]
+    return {c: v if c == "time_ms" else np.interp(t - delay_ms, t, v) for c, v in resp.items()}
+
+
+def onset_ms(time_ms: np.ndarray, roty_deg: np.ndarray) -> float:
+    """First time the head's flexion passes :data:`ONSET_DEG` [ms]."""
+    return float(time_ms[np.argmax(roty_deg > ONSET_DEG)])
+
+
+def timing_rows(tests, runs: dict) -> list[dict]:
+    """The timing diagnostic (see the module docstring), one row per subject and shift."""
+    rows = []
+    for test in tests:
+        resp = runs[test.subject]["response"]
+        data_onset = onset_ms(resp["time_ms"], np.degrees(test.head_rot_y))
+        for d in DELAYS_MS:
+            shifted = delayed(resp, d)
+            ratings = rate_response(test, shifted, tuple(ACCEPT))
+            rows.append({"subject": test.subject, "delay_ms": d,
+                         **{c: ratings[c].overall for c in ACCEPT},
+                         "model_onset_ms": onset_ms(shifted["time_ms"],
+                                                    shifted["head_roty_deg"]),
+                         "subject_onset_ms": data_onset})
     return rows
 
 
@@ -174,6 +209,14 @@ def main() -> int:
         "CFC 60": run_all(tissue, model, tests, cfc=60.0),
         f"CFC {T1_CFC:g}, T1 frame": run_all(tissue, model, tests, t1_frame="t1")})
     _write_csv(OUT / "nbdl_drive_filter.csv", frows)
+    trows = timing_rows(tests, branches[tissue.unloading])
+    for row in trows:
+        met = sum(row[c] >= v for c, v in ACCEPT.items())
+        print(f"  shifted {row['delay_ms']:3.0f} ms {row['subject']}: "
+              + ", ".join(f"{c} {row[c]:.3f}" for c in ACCEPT)
+              + f" ({met}/3); onset {row['model_onset_ms']:.1f} vs "
+              f"{row['subject_onset_ms']:.1f} ms")
+    _write_csv(OUT / "nbdl_timing.csv", trows)
     pj = virtual_test(tissue)
     plot_virtual_test(pj, OUT / "panjabi_virtual_test.png")
     prow = [{"plane": r.plane, "level": r.level, "joint": r.joint,
