@@ -2,17 +2,18 @@
 
 Thresholds are the acceptance criteria of issue 3: ISO/TS 18571 overall rating >= 0.80 for
 head_roty_deg and >= 0.65 for head_alphay_rad_s2 and head_ax_g; the peak head rotation within
-the bundled subjects' measured range (computed from the data: 80.8 to 92.4 deg). Subject 1637
-(the previous default's worst head rotation) must meet them all. Subject 1635 misses one
-(head_alphay_rad_s2, 0.6215 with the shipped set, docs/validation.md): its ratings must not
-drop below the shipped values (``FLOOR_1635``: the set's [provenance] final_ratings, rounded
-down to 3 decimals), nor below the thresholds where they meet them.
+the bundled subjects' measured range (computed from the data: 80.8 to 92.4 deg). Two subjects
+are re-run: 1637 (the passive set's worst head rotation) and 1635 (the muscle set's one miss,
+its head angular acceleration; docs/validation.md). Both must meet every threshold, and their
+ratings must not drop below the shipped ones (the set's [provenance] final_ratings, rounded
+down to 3 decimals): the code must still reproduce what the tissue file claims.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 
 import numpy as np
 import pandas as pd
@@ -26,8 +27,8 @@ from pinneck.validation import bundled_nbdl_subjects, load_nbdl
 
 THRESHOLDS = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65, "head_ax_g": 0.65}
 SUBJECT = "1637"
-#: Shipped ratings of subject 1635 (nbdl_calibrated [provenance] final_ratings), rounded down.
-FLOOR_1635 = {"head_roty_deg": 0.849, "head_alphay_rad_s2": 0.621, "head_ax_g": 0.694}
+#: Subjects re-run against the thresholds.
+RERUN = ("1637", "1635")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -36,12 +37,25 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-@pytest.fixture(scope="module")
-def run_dir(tmp_path_factory):
-    out = tmp_path_factory.mktemp("nbdl")
-    args = _parser().parse_args(["nbdl", SUBJECT, "--out", str(out), "--quiet"])
+def _run(out, subject: str):
+    args = _parser().parse_args(["nbdl", subject, "--out", str(out), "--quiet"])
     assert args.func(args) == 0
     return out
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    return _run(tmp_path_factory.mktemp("nbdl"), SUBJECT)
+
+
+@pytest.fixture(scope="module", params=RERUN)
+def rerun(request, tmp_path_factory):
+    """(subject, rating.json of its re-run); 1637's is the run_dir run."""
+    if request.param == SUBJECT:
+        out = request.getfixturevalue("run_dir")
+    else:
+        out = _run(tmp_path_factory.mktemp(f"nbdl{request.param}"), request.param)
+    return request.param, json.loads((out / "rating.json").read_text())
 
 
 def test_files_written(run_dir) -> None:
@@ -69,28 +83,28 @@ def test_response_columns_and_units(run_dir) -> None:
     assert resp["head_x_mm"].max() > 50 and resp["head_z_mm"].min() < -50
 
 
-def test_ratings_meet_the_thresholds(run_dir) -> None:
-    report = json.loads((run_dir / "rating.json").read_text())
+def test_ratings_meet_the_thresholds(rerun) -> None:
+    subject, report = rerun
     for channel, threshold in THRESHOLDS.items():
         r = report["ratings"][channel]
         assert set(r) == {"overall", "corridor", "phase", "magnitude", "slope"}
-        assert r["overall"] >= threshold, (channel, r)
+        assert r["overall"] >= threshold, (subject, channel, r)
 
 
-def test_peak_rotation_in_the_measured_range(run_dir) -> None:
+def test_peak_rotation_in_the_measured_range(rerun) -> None:
+    subject, report = rerun
     peaks = [np.degrees(load_nbdl(s).head_rot_y.max()) for s in bundled_nbdl_subjects()]
-    report = json.loads((run_dir / "rating.json").read_text())
-    assert min(peaks) <= report["peak_head_roty_deg"]["model"] <= max(peaks)
+    assert min(peaks) <= report["peak_head_roty_deg"]["model"] <= max(peaks), subject
 
 
-def test_the_missed_subject_does_not_regress(tmp_path) -> None:
-    args = _parser().parse_args(["nbdl", "1635", "--out", str(tmp_path), "--quiet"])
-    assert args.func(args) == 0
-    report = json.loads((tmp_path / "rating.json").read_text())
-    for channel, floor in FLOOR_1635.items():
-        assert report["ratings"][channel]["overall"] >= floor, channel
-    peaks = [np.degrees(load_nbdl(s).head_rot_y.max()) for s in bundled_nbdl_subjects()]
-    assert min(peaks) <= report["peak_head_roty_deg"]["model"] <= max(peaks)
+def test_ratings_do_not_drop_below_the_shipped_ones(rerun) -> None:
+    from pinneck.tissue import load_tissue
+
+    subject, report = rerun
+    shipped = load_tissue().provenance["final_ratings"][subject]
+    for channel in THRESHOLDS:
+        floor = math.floor(shipped[channel] * 1000) / 1000
+        assert report["ratings"][channel]["overall"] >= floor, (subject, channel)
 
 
 def test_no_muscles_flag_runs_the_passive_tissue(tmp_path, run_dir) -> None:
@@ -137,14 +151,6 @@ def test_t1_frame_reading_rotates_the_drive() -> None:
     assert np.abs(a_t1 - a_lab).max() > 10.0  # [m/s²]: T1 turns by ~24 deg
     with pytest.raises(InputError, match="t1_frame"):
         nbdl_motion(test, model, t1_frame="sensor")
-
-
-def test_floor_matches_the_shipped_provenance() -> None:
-    from pinneck.tissue import load_tissue
-
-    shipped = load_tissue().provenance["final_ratings"]["1635"]
-    for channel, floor in FLOOR_1635.items():
-        assert floor <= shipped[channel] < floor + 0.001, channel
 
 
 def test_missing_column_names_file_and_column(tmp_path) -> None:

@@ -19,9 +19,13 @@
      disc, their own ligaments);
    * ``muscle_kp``, ``muscle_kd``, ``muscle_max``: the head-in-space postural muscles
      (:mod:`pinneck.muscles`): gains on the head's rotation and angular velocity and the
-     strength. Isolated segments have no muscles, so the Panjabi terms do not see them.
+     strength. Isolated segments have no muscles, so the Panjabi terms do not see them;
+   * ``shear_k1``: the antero-posterior shear (``x``) stiffening beyond the ±1 mm stop of
+     every joint [N/m²]. Moroney's data give the shear stiffness inside the range (k0), not
+     what happens beyond it, which the literature set only assumed.
 
-   Translations (x, z) and the rx, rz damping are not fitted (see :data:`TRANSLATIONS`).
+   The other translation constants (y, z, and x's k0, c0, c1 and stops) and the rx, rz
+   damping are not fitted (see :data:`TRANSLATIONS`).
 """
 
 from __future__ import annotations
@@ -50,24 +54,26 @@ class Parameter:
     what: str
 
 
-#: The dynamic parameters fitted to NBDL.
+#: The dynamic parameters fitted to NBDL. Start values: the best point of the previous seeded
+#: run of a chain (docs/validation.md, "Calibration"), to 4 digits. Passive chain (runs 1-5,
+#: seven parameters) ended at cost 0.810 with 10 of 12 ratings; with the muscles (runs 6-12,
+#: ten parameters, --acceptance) at 11 of 12. Run 14 starts from run 12's best with shear_k1
+#: at 0.2 of the literature set's assumed 2e8 N/m² (a one-at-a-time probe: 12 of 12 ratings,
+#: 1637's peak 1 deg above the range), 30 evaluations, seed 0: the shipped nbdl_calibrated.
 DYNAMIC: tuple[Parameter, ...] = (
     Parameter("ry_k0", 0.05, 40.0, 0.8042, True, "N·m/rad", "ry stiffness inside the range"),
     Parameter("ry_c0", 0.5, 150.0, 5.528, True, "N·m·s/rad", "ry damping inside the range"),
     Parameter("ry_c1", 1.0, 5000.0, 844.4, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
     Parameter("ry_stiffen", 0.5, 30.0, 6.722, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
     Parameter("t1_scale", 0.2, 10.0, 6.374, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
-    Parameter("upper_k0", 0.05, 40.0, 0.4095, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
+    Parameter("upper_k0", 0.05, 40.0, 0.9133, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
     Parameter("upper_c0", 0.5, 150.0, 2.062, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
     Parameter("muscle_kp", 10.0, 5000.0, 149.6, True, "N·m/rad", "muscles: head-in-space gain"),
     Parameter("muscle_kd", 0.5, 100.0, 13.0, True, "N·m·s/rad", "muscles: head rate gain"),
     Parameter("muscle_max", 5.0, 100.0, 28.35, True, "N·m", "muscles: strength"),
+    Parameter("shear_k1", 1.0e6, 1.0e9, 4.0e7, True, "N/m²",
+              "x (antero-posterior) shear stiffening beyond ±1 mm, every joint"),
 )
-#: Start values: the best point of the previous seeded run of a chain (docs/validation.md,
-#: "Calibration"), to 4 digits. Passive chain (runs 1-5, seven parameters) ended at cost 0.810
-#: with 10 of 12 ratings; with the muscles (runs 6-11, ten parameters, --acceptance), run 11
-#: (SHORTFALL_WEIGHT 10, seed 5, 60 evaluations) gave these values, and run 12, 30 evaluations
-#: from here, seed 0, gives the shipped nbdl_calibrated set.
 #: Weight of a rating's shortfall below its acceptance threshold (``thresholds``) [-].
 SHORTFALL_WEIGHT = 10.0
 #: Scale of a peak head rotation's distance outside the subjects' range in the objective [deg].
@@ -135,6 +141,12 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
                + joints["c7_c6"][c]["source"] + ")"} for c in ("rx", "rz")}}
     joints["head_jaw"] = {"ry": _jaw_entry()}
     defaults = {c: dict(v) for c, v in TRANSLATIONS.items()}
+    defaults["x"]["k1"] = x["shear_k1"]
+    defaults["x"]["source"] = (
+        "Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
+        "antero-posterior shear stiffness of order 60 N/mm (k0); k1, the stiffening beyond "
+        f"±1 mm (not measured), {fit_note} (shear_k1); damping c0 ~0.5 of critical for a "
+        "0.25 kg vertebra")
     head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
     muscles = {"kp": x["muscle_kp"], "kd": x["muscle_kd"], "max_moment": x["muscle_max"],
                "axes": ["y"], "source": f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, "
