@@ -17,11 +17,14 @@ import time
 import numpy as np
 from _common import NBDL, table
 
+from pinneck import cvode
 from pinneck.scenario import load_scenario
 from pinneck.simulate import simulate
 
 SETTINGS = [("BDF", 1e-3, 1e-5), ("BDF", 1e-4, 1e-6), ("BDF", 1e-5, 1e-7),
             ("BDF", 1e-6, 1e-8), ("LSODA", 1e-4, 1e-6), ("Radau", 1e-4, 1e-6)]
+if cvode.available():  # SUNDIALS CVODE (optional): the same tolerances as BDF
+    SETTINGS += [("CVODE", r, a) for _, r, a in SETTINGS[:4]]
 
 
 def main(path=NBDL) -> None:

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import pinneck
+from pinneck import cvode
 from pinneck.calibration import (
     DYNAMIC,
     PEAK_SCALE_DEG,
@@ -109,6 +110,24 @@ def test_cli_writes_a_loadable_tissue_with_provenance(tmp_path) -> None:
     assert "Panjabi" in prov["data"] and prov["wall_time_s"] > 0
     tissue = load_tissue(out)
     assert tissue.status == "calibrated" and "fit:" in tissue.params("c3_c2", "ry").source
+    assert prov["integration"] == "BDF"
+
+
+@pytest.mark.skipif(not cvode.available(), reason="scikit-sundae not installed")
+def test_cli_method_cvode_is_used_and_recorded(tmp_path) -> None:
+    """--method CVODE reaches the NBDL runs: recorded in the provenance, and the start
+    point's rating equals BDF's to the integration tolerance (rtol 1e-4)."""
+    ratings = {}
+    for method in ("BDF", "CVODE"):
+        out = tmp_path / f"{method}.toml"
+        args = _parser().parse_args(["calibrate", "--subjects", "1637", "--channels",
+                                     "head_roty_deg", "--out", str(out), "--budget", "1",
+                                     "--method", method, "-q"])
+        assert args.func(args) == 0
+        prov = tomllib.loads(out.read_text())["provenance"]
+        assert prov["integration"] == method
+        ratings[method] = prov["final_ratings"]["1637"]["head_roty_deg"]
+    assert ratings["CVODE"] == pytest.approx(ratings["BDF"], abs=1e-3)
 
 
 def test_cli_rejects_a_bad_channel_and_a_bad_csv(tmp_path) -> None:

@@ -197,19 +197,20 @@ class Evaluation:
 
 def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...],
              model: Any, *, unloading: Unloading | str = Unloading.ELASTIC,
-             panjabi: bool = True, cfc: float | None = None,
+             panjabi: bool = True, cfc: float | None = None, method: str | None = None,
              thresholds: Mapping[str, float] | None = None) -> tuple[list[float], Evaluation]:
     """Residuals (1 − overall rating of every subject and channel, plus Panjabi terms).
 
     With ``thresholds`` (channel -> minimum overall rating), each rating below its threshold
     adds the residual ``SHORTFALL_WEIGHT`` x (threshold − rating), and each subject's peak head
     rotation outside the range of the tests' own peaks adds ``SHORTFALL_WEIGHT`` x (distance
-    outside / :data:`PEAK_SCALE_DEG`): the peak-range criterion of issue 3.
+    outside / :data:`PEAK_SCALE_DEG`): the peak-range criterion of issue 3. ``method``: the
+    integration method of the NBDL runs (default: :data:`pinneck.nbdl.NBDL_OPTIONS`'s).
     """
     import numpy as np
 
     from pinneck.exceptions import IntegrationError
-    from pinneck.nbdl import T1_CFC, rate_response, response, run_nbdl
+    from pinneck.nbdl import T1_CFC, options_for, rate_response, response, run_nbdl
 
     tissue = build_tissue(x, unloading=unloading)
     res: list[float] = []
@@ -220,7 +221,8 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
     lo, hi = min(measured_peaks), max(measured_peaks)
     for test in tests:
         try:
-            result = run_nbdl(test, model, tissue, cfc=T1_CFC if cfc is None else cfc)
+            result = run_nbdl(test, model, tissue, cfc=T1_CFC if cfc is None else cfc,
+                              options=options_for(test, **({"method": method} if method else {})))
             resp = response(test, result)
             rt = rate_response(test, resp, channels)
             ratings[test.subject] = {c: r.overall for c, r in rt.items()}
@@ -257,15 +259,18 @@ class CalibrationResult:
 def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool = True,
               seed: int = 0, budget: int = 60, unloading: Unloading | str = Unloading.ELASTIC,
               progress: bool = True, start: Mapping[str, float] | None = None,
-              initial: int | None = None, thresholds: Mapping[str, float] | None = None
-              ) -> CalibrationResult:
+              initial: int | None = None, thresholds: Mapping[str, float] | None = None,
+              method: str | None = None) -> CalibrationResult:
     """Fit the dynamic parameters (:data:`DYNAMIC`) to NBDL subjects, seeded and reproducible.
 
     Method: ``initial`` points of a seeded Latin hypercube in the (log-)scaled box, plus the
     start point, then Nelder-Mead from the best of them, until ``budget`` objective evaluations
     (each = one run per subject) are spent. Objective: sum of squared residuals of
     :func:`evaluate` (1 − ISO/TS 18571 overall rating per subject and channel, plus Panjabi
-    flexion-extension rotation errors weighted 0.2 when ``panjabi``).
+    flexion-extension rotation errors weighted 0.2 when ``panjabi``). ``method``: integration
+    method of the NBDL runs (default BDF, :data:`pinneck.nbdl.NBDL_OPTIONS`; ``"CVODE"`` is
+    about twice as fast where scikit-sundae is installed, and gives slightly different
+    ratings, so a fit is reproducible only with the same method).
     """
     import time
     from datetime import UTC, datetime
@@ -276,7 +281,7 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     from tqdm import tqdm
 
     from pinneck.model import load_model
-    from pinneck.nbdl import T1_CFC
+    from pinneck.nbdl import NBDL_OPTIONS, T1_CFC
     from pinneck.validation import load_nbdl
 
     t0 = time.perf_counter()
@@ -291,7 +296,7 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
             return history[-1].cost + 1e9  # budget spent: refuse further moves
         x = {p.name: from_unit(p, float(v)) for p, v in zip(DYNAMIC, u, strict=True)}
         _, ev = evaluate(x, tests, channels, model, unloading=unloading, panjabi=panjabi,
-                         thresholds=thresholds)
+                         thresholds=thresholds, method=method)
         history.append(ev)
         best = min(h.cost for h in history)
         bar.set_postfix(cost=f"{ev.cost:.3f}", best=f"{best:.3f}")
@@ -325,6 +330,7 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
         "method": f"seeded Latin hypercube ({n_init} points incl. start) + Nelder-Mead, "
                   f"seed {seed}, budget {budget} evaluations",
         "drive": f"T1 ax, az (lab frame assumed, CFC {T1_CFC:g}) and T1 rotation about Y",
+        "integration": method or str(NBDL_OPTIONS["method"]),
         "parameters": {k: float(v) for k, v in best.x.items()},
         "final_ratings": best.ratings, "final_peaks_deg": best.peaks_deg,
         "final_cost": best.cost,

@@ -1,5 +1,8 @@
 """Run a simulation: integrate the neck under a prescribed torso motion with scipy's solve_ivp.
 
+(Or with SUNDIALS CVODE, ``method = "CVODE"``, when scikit-sundae is installed:
+:mod:`pinneck.cvode`.)
+
 The state is y = [q_n, v_n] (neck coordinates and rates; nq == nv for the neck). The torso's
 six coordinates are prescribed, not integrated. The run starts at rest in the upright posture,
 in static equilibrium: a constant tissue preload (the generalized forces that hold the upright
@@ -11,10 +14,12 @@ from __future__ import annotations
 import math
 import time as _time
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from pinneck import cvode
 from pinneck.dynamics import HybridDynamics
 from pinneck.exceptions import InputError, IntegrationError
 from pinneck.excitation import TorsoMotion
@@ -25,9 +30,10 @@ from pinneck.results import Result, compute_channels
 from pinneck.tissue import TissueSet, stop_force, stop_force_derivatives
 from pinneck.tissue.law import StopLawEvaluator
 
-METHODS: tuple[str, ...] = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+#: Integration methods: solve_ivp's, and SUNDIALS CVODE (optional, :mod:`pinneck.cvode`).
+METHODS: tuple[str, ...] = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA", cvode.NAME)
 #: Methods given the analytic Jacobian (:meth:`NeckSystem.jacobian`).
-IMPLICIT: frozenset[str] = frozenset({"Radau", "BDF", "LSODA"})
+IMPLICIT: frozenset[str] = frozenset({"Radau", "BDF", "LSODA", cvode.NAME})
 
 
 @dataclass(frozen=True)
@@ -38,7 +44,8 @@ class IntegrationOptions:
         t_end: End time [s].
         rtol: Relative tolerance of solve_ivp.
         atol: Absolute tolerance of solve_ivp [m, rad, m/s, rad/s].
-        method: solve_ivp method name (see ``METHODS``).
+        method: solve_ivp method name, or ``"CVODE"`` (see ``METHODS``; CVODE needs
+            scikit-sundae).
         dt_out: Output sampling interval [s].
         max_step: Largest step the integrator may take [s].
         translation_limit: A joint translation beyond this [m] means divergence.
@@ -67,6 +74,8 @@ class IntegrationOptions:
             raise InputError(src, "t_end", self.t_end, "a finite time [s]")
         if self.method not in METHODS:
             raise InputError(src, "method", self.method, "one of " + ", ".join(METHODS))
+        if self.method == cvode.NAME:
+            cvode.require(src)
         if self.dt_out > self.t_end:
             raise InputError(src, "dt_out", self.dt_out, f"at most t_end = {self.t_end} s")
         if self.rtol < 1e-13:
@@ -272,10 +281,15 @@ def simulate(
     start = _time.perf_counter()
     with np.errstate(over="raise", invalid="raise", divide="raise"):
         try:
-            implicit = {"jac": system.jacobian} if opts.method in IMPLICIT else {}
-            sol = solve_ivp(system, (0.0, opts.t_end), y0, method=opts.method, t_eval=t_out,
-                            rtol=opts.rtol, atol=opts.atol, max_step=opts.max_step,
-                            events=event_diverged, **implicit)
+            sol: Any
+            if opts.method == cvode.NAME:
+                sol = cvode.solve(system, system.jacobian, t_out, y0, rtol=opts.rtol,
+                                  atol=opts.atol, max_step=opts.max_step, event=event_diverged)
+            else:
+                implicit = {"jac": system.jacobian} if opts.method in IMPLICIT else {}
+                sol = solve_ivp(system, (0.0, opts.t_end), y0, method=opts.method,
+                                t_eval=t_out, rtol=opts.rtol, atol=opts.atol,
+                                max_step=opts.max_step, events=event_diverged, **implicit)
         except FloatingPointError as exc:
             bar.close()
             raise IntegrationError(f"integration produced a non-finite value ({exc}); "

@@ -9,7 +9,9 @@ from pathlib import Path
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Register the ``calibrate`` sub-command."""
-    from pinneck.calibration import DYNAMIC
+    from pinneck.calibration import DYNAMIC, SHORTFALL_WEIGHT
+    from pinneck.nbdl import NBDL_OPTIONS
+    from pinneck.simulate import IMPLICIT
 
     params = "; ".join(f"{p.name} [{p.unit}] in [{p.lower:g}, {p.upper:g}]: {p.what}"
                        for p in DYNAMIC)
@@ -19,7 +21,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "stop (k1, xmin, xmax) quasi-statically to Panjabi et al. (2001), then a few shared "
         "dynamic parameters to NBDL 15 g frontal volunteers by a seeded Latin hypercube + "
         "Nelder-Mead search on 1 - ISO/TS 18571 overall rating (one run per subject per "
-        "evaluation, ~2-4 s each). Writes a tissue TOML with a [provenance] table (data, "
+        "evaluation, ~1.5 s each). Writes a tissue TOML with a [provenance] table (data, "
         f"channels, objective, final ratings, date, wall time). Parameters: {params}.")
     p.add_argument("--subjects", nargs="+", default=["1635", "1636", "1637", "1638"],
                    help="bundled NBDL subject ids or CSV paths (default: the four bundled)")
@@ -30,13 +32,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--panjabi", action="store_true",
                    help="add the Panjabi flexion-extension rotation errors to the objective")
     p.add_argument("--acceptance", action="store_true",
-                   help="also penalise (x3) each rating's shortfall below the issue-3 "
+                   help=f"also penalise (x{SHORTFALL_WEIGHT:g}) each rating's shortfall below "
+                   "the issue-3 "
                    "acceptance thresholds (head_roty_deg 0.80, head_alphay_rad_s2 and "
                    "head_ax_g 0.65) and each peak head rotation outside the subjects' range")
     p.add_argument("--out", "-o", type=Path, required=True, help="tissue TOML file to write")
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--budget", type=int, default=100,
-                   help="objective evaluations (default 100, ~20 min for 4 subjects)")
+                   help="objective evaluations (default 100; about 6 s each for 4 subjects "
+                   "with BDF)")
+    p.add_argument("--method", choices=sorted(IMPLICIT), default=NBDL_OPTIONS["method"],
+                   help=f"integration method of the NBDL runs (default "
+                   f"{NBDL_OPTIONS['method']}; CVODE needs scikit-sundae)")
     p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default="elastic",
                    help="unloading branch of the stops during the fit (default elastic)")
     p.add_argument("--name", default=None, help="tissue set name (default: the file stem)")
@@ -62,7 +69,7 @@ def _run(args: argparse.Namespace) -> int:
         load_nbdl(Path(s) if Path(s).suffix else s)
     result = calibrate(list(args.subjects), tuple(args.channels), panjabi=args.panjabi,
                        seed=args.seed, budget=args.budget, unloading=args.unloading,
-                       progress=not args.quiet,
+                       progress=not args.quiet, method=args.method,
                        thresholds={c: v for c, v in ACCEPTANCE.items() if c in args.channels}
                        if args.acceptance else None)
     name = args.name or args.out.stem

@@ -19,6 +19,9 @@ SUBJECT_COPY = "nbdl_subject.csv"
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Register the ``nbdl`` sub-command."""
+    from pinneck.nbdl import NBDL_OPTIONS
+    from pinneck.simulate import IMPLICIT
+
     p = subparsers.add_parser(
         "nbdl", help="run an NBDL 15 g frontal volunteer test and rate the head response",
         description="Drive the torso at T1 with a subject's measured T1 motion (t1_ax_g, "
@@ -48,6 +51,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "(axes turning with the measured T1 rotation)")
     p.add_argument("--lock", default="plane",
                    help="model lock (plane: sagittal only, the default; none: full 3-D)")
+    p.add_argument("--method", choices=sorted(IMPLICIT), default=NBDL_OPTIONS["method"],
+                   help=f"integration method (default {NBDL_OPTIONS['method']}; CVODE needs "
+                   "scikit-sundae)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=_run)
 
@@ -63,7 +69,14 @@ def _run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from pinneck.model import load_model
-    from pinneck.nbdl import RESPONSE_COLUMNS, plot_response, rate_response, ratings_table, run_nbdl
+    from pinneck.nbdl import (
+        RESPONSE_COLUMNS,
+        options_for,
+        plot_response,
+        rate_response,
+        ratings_table,
+        run_nbdl,
+    )
     from pinneck.nbdl import response as model_response
     from pinneck.results import atomic_write_text
     from pinneck.tissue import DEFAULT_TISSUE, Unloading, load_tissue
@@ -75,7 +88,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.no_muscles:
         tissue = replace(tissue, muscles=None)
     model = load_model("head_neck", lock=None if args.lock == "none" else args.lock)
-    result = run_nbdl(test, model, tissue, progress=not args.quiet, t1_frame=args.t1_frame)
+    result = run_nbdl(test, model, tissue, progress=not args.quiet, t1_frame=args.t1_frame,
+                      options=options_for(test, method=args.method))
     out = result.save(args.out)
     shutil.copyfile(test.source, out / SUBJECT_COPY)
     resp = model_response(test, result)
