@@ -7,17 +7,16 @@
 """
 
 from pinneck.validation.iso18571 import Rating, rate
+from pinneck.validation.nbdl_corridor import NbdlCorridor, nbdl_corridor
 from pinneck.validation.nbdl_data import (
     G0,
     NBDL_CHANNELS,
     NBDL_COLUMNS,
     NBDL_TIME_COLUMN,
     NbdlChannel,
-    NbdlCorridor,
     NbdlTest,
     bundled_nbdl_subjects,
     load_nbdl,
-    nbdl_corridor,
 )
 from pinneck.validation.panjabi_data import (
     NEUTRAL_ZONE_MOMENT,
