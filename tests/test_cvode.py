@@ -2,9 +2,10 @@
 
 Independent checks: CVODE and scipy's BDF integrate the same equations with different codes,
 so they must agree within the tolerances they were given; CVODE must converge as its
-tolerance tightens to a DOP853 reference at rtol 1e-10; a collapsing neck must stop with the
-time and the joint, as with solve_ivp. Skipped where scikit-sundae is not installed (it has no
-wheel for ARM Linux), except the test of the error that says it is missing.
+tolerance tightens to a DOP853 reference at rtol 1e-10 (a collapsing neck must stop with the
+time and the joint, as with solve_ivp: tests/test_simulate.py). Skipped where scikit-sundae
+is not installed (it has no wheel for ARM Linux), except the test of the error that says it
+is missing.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import pytest
 
 import pinneck
 from pinneck import cvode
-from pinneck.exceptions import InputError, IntegrationError
+from pinneck.exceptions import InputError
 from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
 
 needs_cvode = pytest.mark.skipif(not cvode.available(), reason="scikit-sundae not installed")
@@ -51,21 +52,6 @@ def test_cvode_converges_to_a_tight_reference(tissue: pinneck.TissueSet) -> None
     # atol + rtol|y| scale of the tightest run, rtol 1e-7 (peak head rotation 0.45 rad here;
     # measured 2.8e-9 rad, as scipy's BDF at the same tolerance: 2.4e-9 rad).
     assert errors[2] < 1e-9 + 1e-7 * np.max(np.abs(ref))
-
-
-@needs_cvode
-def test_cvode_divergence_stops_with_time_and_joint() -> None:
-    limp = pinneck.tissue.tissue_from_dict({"defaults": {
-        c: dict(k0=0.0, k1=0.0, c0=0.0, c1=0.0, xmin=-1.0, xmax=1.0)
-        for c in ("x", "y", "z", "rx", "ry", "rz")}}, source="limp.toml")
-    neck = pinneck.load_model("head_neck", lock="plane")
-    with pytest.raises(IntegrationError) as info:
-        pinneck.simulate(neck, limp, TorsoMotion(), options=pinneck.IntegrationOptions(
-            t_end=1.0, method="CVODE"), preload=False)
-    err = info.value
-    assert 0.0 < err.time < 1.0
-    assert err.joint in [c.name for c in neck.connections]
-    assert "t = " in str(err) and err.joint in str(err)
 
 
 def test_missing_scikit_sundae_is_a_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:

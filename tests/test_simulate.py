@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import pinneck
+from pinneck import cvode
 from pinneck.exceptions import InputError, IntegrationError, NotFoundError
 from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
 
@@ -88,16 +89,20 @@ def test_kinematic_channels_are_consistent(plane_run: pinneck.Result) -> None:
         assert np.max(np.abs(dx[2:-2] - ref[2:-2])) < 0.05 * np.max(np.abs(ref)) + 1e-9
 
 
-def test_divergence_stops_with_time_and_joint() -> None:
+@pytest.mark.parametrize("method", [
+    "RK45", pytest.param("CVODE", marks=pytest.mark.skipif(
+        not cvode.available(), reason="scikit-sundae not installed"))])
+def test_divergence_stops_with_time_and_joint(method: str) -> None:
     """A neck with no tissue at all under gravity and no preload collapses: the run must stop
-    with a message naming the time and the joint, not return NaNs."""
+    with a message naming the time and the joint, not return NaNs (solve_ivp's event, and
+    CVODE's root finding, :mod:`pinneck.cvode`)."""
     limp = pinneck.tissue.tissue_from_dict({"defaults": {
         c: dict(k0=0.0, k1=0.0, c0=0.0, c1=0.0, xmin=-1.0, xmax=1.0)
         for c in ("x", "y", "z", "rx", "ry", "rz")}}, source="limp.toml")
     neck = pinneck.load_model("head_neck", lock="plane")
     with pytest.raises(IntegrationError) as info:
         pinneck.simulate(neck, limp, TorsoMotion(), options=pinneck.IntegrationOptions(
-            t_end=1.0, method="RK45"), preload=False)
+            t_end=1.0, method=method), preload=False)
     err = info.value
     assert 0.0 < err.time < 1.0
     assert err.joint in [c.name for c in neck.connections]

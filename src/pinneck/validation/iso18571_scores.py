@@ -114,17 +114,7 @@ def _phase_score(shift: int, n: int) -> float:
 def _magnitude_score(ref: NDArray[np.float64], cand: NDArray[np.float64]) -> float:
     """Magnitude score E_M of the shifted curves, by EEARTH (DTW-warped L1 error) [-]."""
     path_i, path_j = _dtw_path(cand, ref)
-    warped_ref = ref[path_j]
-    numerator = float(np.sum(np.abs(cand[path_i] - warped_ref)))
-    denominator = float(np.sum(np.abs(warped_ref)))
-    if numerator == 0.0:
-        return 1.0
-    if denominator == 0.0:
-        return 0.0
-    error = numerator / denominator
-    if error > EPS_MAG:
-        return 0.0
-    return float(((EPS_MAG - error) / EPS_MAG) ** KM)
+    return _error_score(cand[path_i], ref[path_j], EPS_MAG, KM, zero_at_limit=False)
 
 
 def _dtw_path(
@@ -213,15 +203,24 @@ def _smoothed_derivative(values: NDArray[np.float64]) -> NDArray[np.float64]:
 
 def _slope_score(ref: NDArray[np.float64], cand: NDArray[np.float64]) -> float:
     """Slope score E_S of the shifted curves [-]."""
-    ref_d = _smoothed_derivative(ref)
-    cand_d = _smoothed_derivative(cand)
-    numerator = float(np.sum(np.abs(cand_d - ref_d)))
-    denominator = float(np.sum(np.abs(ref_d)))
+    return _error_score(_smoothed_derivative(cand), _smoothed_derivative(ref), EPS_SLOPE, KS,
+                        zero_at_limit=True)
+
+
+def _error_score(cand: NDArray[np.float64], ref: NDArray[np.float64], limit: float,
+                 exponent: int, *, zero_at_limit: bool) -> float:
+    """((limit - e) / limit) ** exponent of the relative L1 error e = Σ|C - T| / Σ|T| [-].
+
+    0 from e > limit (magnitude), or from e >= limit (slope, ``zero_at_limit``); 1 for
+    identical curves, 0 for a zero reference against a non-zero candidate.
+    """
+    numerator = float(np.sum(np.abs(cand - ref)))
+    denominator = float(np.sum(np.abs(ref)))
     if numerator == 0.0:
         return 1.0
     if denominator == 0.0:
         return 0.0
     error = numerator / denominator
-    if error >= EPS_SLOPE:
+    if error > limit or (zero_at_limit and error == limit):
         return 0.0
-    return float(((EPS_SLOPE - error) / EPS_SLOPE) ** KS)
+    return float(((limit - error) / limit) ** exponent)
