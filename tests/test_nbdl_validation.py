@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from pinneck import cvode
 from pinneck.commands import nbdl as nbdl_cmd
 from pinneck.exceptions import InputError
 from pinneck.nbdl import RESPONSE_COLUMNS
@@ -124,6 +125,22 @@ def test_no_muscles_flag_runs_the_passive_tissue(tmp_path, run_dir) -> None:
     assert report["muscles"] is True
     assert report["peak_head_roty_deg"]["model"] == pytest.approx(
         default["peak_head_roty_deg"]["model"], abs=1e-9)
+
+
+@pytest.mark.skipif(not cvode.available(), reason="scikit-sundae not installed")
+def test_method_flag_reaches_the_integrator(tmp_path, run_dir) -> None:
+    """--method CVODE integrates with CVODE (meta.json says so) and rates like BDF: the two
+    solutions differ within the NBDL tolerance (rtol 1e-4), measured 1e-4 on the ratings."""
+    args = _parser().parse_args(["nbdl", SUBJECT, "--out", str(tmp_path), "-q",
+                                 "--method", "CVODE"])
+    assert args.func(args) == 0
+    meta = json.loads((tmp_path / "meta.json").read_text())
+    assert meta["integration"]["method"] == "CVODE"
+    other = json.loads((tmp_path / "rating.json").read_text())["ratings"]
+    default = json.loads((run_dir / "rating.json").read_text())["ratings"]
+    for channel in THRESHOLDS:
+        assert other[channel]["overall"] == pytest.approx(default[channel]["overall"],
+                                                          abs=2e-3), channel
 
 
 def test_t1_frame_reading_rotates_the_drive() -> None:
