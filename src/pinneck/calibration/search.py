@@ -1,0 +1,196 @@
+"""The NBDL fit: objective (:func:`evaluate`) and seeded search (:func:`calibrate`)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pinneck.calibration.parameters import (
+    DYNAMIC,
+    build_tissue,
+    from_unit,
+    start_point,
+    tissue_dict,
+    to_unit,
+)
+from pinneck.panjabi import panjabi_residuals
+from pinneck.tissue import TissueSet, Unloading, tissue_from_dict
+
+#: Weight of a rating's shortfall below its acceptance threshold (``thresholds``) [-].
+SHORTFALL_WEIGHT = 10.0
+#: Scale of a peak head rotation's distance outside the subjects' range in the objective [deg].
+PEAK_SCALE_DEG = 10.0
+#: Acceptance thresholds of issue 3 (minimum ISO/TS 18571 overall rating per channel).
+ACCEPTANCE: Mapping[str, float] = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65,
+                                   "head_ax_g": 0.65}
+
+
+@dataclass
+class Evaluation:
+    """One objective evaluation: parameters, residuals, ratings, NBDL and Panjabi parts."""
+
+    x: dict[str, float]
+    cost: float
+    ratings: dict[str, dict[str, float]]
+    panjabi_rms: float
+    failed: list[str]
+    peaks_deg: dict[str, float] = field(default_factory=dict)
+
+
+def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...],
+             model: Any, *, unloading: Unloading | str = Unloading.ELASTIC,
+             panjabi: bool = True, cfc: float | None = None, method: str | None = None,
+             thresholds: Mapping[str, float] | None = None) -> tuple[list[float], Evaluation]:
+    """Residuals (1 − overall rating of every subject and channel, plus Panjabi terms).
+
+    With ``thresholds`` (channel -> minimum overall rating), each rating below its threshold
+    adds the residual ``SHORTFALL_WEIGHT`` x (threshold − rating), and each subject's peak head
+    rotation outside the range of the tests' own peaks adds ``SHORTFALL_WEIGHT`` x (distance
+    outside / :data:`PEAK_SCALE_DEG`): the peak-range criterion of issue 3. ``method``: the
+    integration method of the NBDL runs (default: :data:`pinneck.nbdl.NBDL_OPTIONS`'s).
+    """
+    import numpy as np
+
+    from pinneck.exceptions import IntegrationError
+    from pinneck.nbdl import T1_CFC, options_for, rate_response, response, run_nbdl
+
+    tissue = build_tissue(x, unloading=unloading)
+    res: list[float] = []
+    ratings: dict[str, dict[str, float]] = {}
+    peaks: dict[str, float] = {}
+    failed = []
+    measured_peaks = [float(np.max(test.file_columns()["head_roty_deg"])) for test in tests]
+    lo, hi = min(measured_peaks), max(measured_peaks)
+    for test in tests:
+        try:
+            result = run_nbdl(test, model, tissue, cfc=T1_CFC if cfc is None else cfc,
+                              options=options_for(test, **({"method": method} if method else {})))
+            resp = response(test, result)
+            rt = rate_response(test, resp, channels)
+            ratings[test.subject] = {c: r.overall for c, r in rt.items()}
+            peaks[test.subject] = float(np.max(resp["head_roty_deg"]))
+        except IntegrationError:
+            failed.append(test.subject)
+            ratings[test.subject] = dict.fromkeys(channels, 0.0)
+            peaks[test.subject] = float("nan")
+        res += [1.0 - v for v in ratings[test.subject].values()]
+        if thresholds:
+            res += [SHORTFALL_WEIGHT * max(thresholds[c] - v, 0.0)
+                    for c, v in ratings[test.subject].items() if c in thresholds]
+            peak = peaks[test.subject]
+            outside = max(peak - hi, lo - peak, 0.0) if math.isfinite(peak) else PEAK_SCALE_DEG
+            res.append(SHORTFALL_WEIGHT * outside / PEAK_SCALE_DEG)
+    pres = panjabi_residuals(tissue) if panjabi else []
+    prms = float(np.sqrt(np.mean(np.square(pres)))) / 0.2 if pres else float("nan")
+    allres = res + pres
+    cost = float(np.sum(np.square(allres)))
+    return allres, Evaluation(dict(x), cost, ratings, prms, failed, peaks)
+
+
+@dataclass
+class CalibrationResult:
+    """Outcome of :func:`calibrate`: best parameters, their evaluation, the tissue and history."""
+
+    best: Evaluation
+    tissue: TissueSet
+    history: list[Evaluation]
+    wall_time_s: float
+    provenance: dict[str, Any]
+
+
+def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool = True,
+              seed: int = 0, budget: int = 60, unloading: Unloading | str = Unloading.ELASTIC,
+              progress: bool = True, start: Mapping[str, float] | None = None,
+              initial: int | None = None, thresholds: Mapping[str, float] | None = None,
+              method: str | None = None) -> CalibrationResult:
+    """Fit the dynamic parameters (:data:`DYNAMIC`) to NBDL subjects, seeded and reproducible.
+
+    Method: ``initial`` points of a seeded Latin hypercube in the (log-)scaled box, plus the
+    start point, then Nelder-Mead from the best of them, until ``budget`` objective evaluations
+    (each = one run per subject) are spent. Objective: sum of squared residuals of
+    :func:`evaluate` (1 − ISO/TS 18571 overall rating per subject and channel, plus Panjabi
+    flexion-extension rotation errors weighted 0.2 when ``panjabi``). ``method``: integration
+    method of the NBDL runs (default BDF, :data:`pinneck.nbdl.NBDL_OPTIONS`; ``"CVODE"`` is
+    about twice as fast where scikit-sundae is installed, and gives slightly different
+    ratings, so a fit is reproducible only with the same method).
+    """
+    import time
+    from datetime import UTC, datetime
+
+    import numpy as np
+    from scipy.optimize import minimize
+    from scipy.stats import qmc
+    from tqdm import tqdm
+
+    from pinneck.model import load_model
+    from pinneck.nbdl import NBDL_OPTIONS, T1_CFC
+    from pinneck.validation import load_nbdl
+
+    t0 = time.perf_counter()
+    model = load_model("head_neck", lock="plane")
+    tests = [load_nbdl(Path(s) if Path(s).suffix else s) for s in subjects]
+    history: list[Evaluation] = []
+    bar = tqdm(total=budget, desc="calibrate", unit="eval", disable=not progress, leave=False)
+    x_start = dict(start or start_point())
+
+    def cost_of(u: np.ndarray) -> float:
+        if len(history) >= budget:
+            return history[-1].cost + 1e9  # budget spent: refuse further moves
+        x = {p.name: from_unit(p, float(v)) for p, v in zip(DYNAMIC, u, strict=True)}
+        _, ev = evaluate(x, tests, channels, model, unloading=unloading, panjabi=panjabi,
+                         thresholds=thresholds, method=method)
+        history.append(ev)
+        best = min(h.cost for h in history)
+        bar.set_postfix(cost=f"{ev.cost:.3f}", best=f"{best:.3f}")
+        bar.update(1)
+        return ev.cost
+
+    n_init = max(1, min(budget // 4, 6) if initial is None else initial)
+    points = [np.array([to_unit(p, x_start[p.name]) for p in DYNAMIC])]
+    points += list(qmc.LatinHypercube(d=len(DYNAMIC), seed=seed).random(n_init - 1))
+    scores = [cost_of(u) for u in points[:budget]]
+    u_best = points[int(np.argmin(scores))]
+    if len(history) < budget:
+        minimize(cost_of, u_best, method="Nelder-Mead",
+                 options={"maxfev": budget - len(history), "xatol": 1e-3, "fatol": 1e-4,
+                          "initial_simplex": _simplex(u_best)})
+    bar.close()
+    best = min(history, key=lambda h: h.cost)
+    wall = time.perf_counter() - t0
+    prov = {
+        "data": "NBDL 15 g frontal volunteers (Ewing and Thomas 1972; NHTSA Biomechanics "
+                "Test Database; ARCGen packaging), subjects " + ", ".join(subjects)
+                + ("; Panjabi et al. 2001 (quasi-static, per level)" if panjabi else ""),
+        "subjects": list(subjects), "channels": list(channels),
+        "objective": "sum of squares of (1 - ISO/TS 18571 overall rating) per subject and "
+                     "channel" + (" + (0.2 x relative Panjabi flexion-extension rotation "
+                                  "error)^2 per loaded point" if panjabi else "")
+                     + (f" + ({SHORTFALL_WEIGHT:g} x shortfall below the thresholds "
+                        f"{dict(thresholds)})^2 + ({SHORTFALL_WEIGHT:g} x peak head rotation "
+                        f"outside the subjects' range / {PEAK_SCALE_DEG:g} deg)^2 per subject"
+                        if thresholds else ""),
+        "method": f"seeded Latin hypercube ({n_init} points incl. start) + Nelder-Mead, "
+                  f"seed {seed}, budget {budget} evaluations",
+        "drive": f"T1 ax, az (lab frame assumed, CFC {T1_CFC:g}) and T1 rotation about Y",
+        "integration": method or str(NBDL_OPTIONS["method"]),
+        "parameters": {k: float(v) for k, v in best.x.items()},
+        "final_ratings": best.ratings, "final_peaks_deg": best.peaks_deg,
+        "final_cost": best.cost,
+        "evaluations": len(history), "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "wall_time_s": round(wall, 1), "unloading": Unloading(unloading).value,
+    }
+    note = f"fit: NBDL {'+'.join(subjects)}, seed {seed}, {prov['date']}"
+    tissue = tissue_from_dict(tissue_dict(best.x, unloading=unloading, provenance=prov,
+                                          fit_note=note), source="<calibration>")
+    return CalibrationResult(best, tissue, history, wall, prov)
+
+
+def _simplex(u: Any, step: float = 0.12) -> Any:
+    import numpy as np
+
+    base = np.asarray(u, dtype=float)
+    moves = np.where(base + step <= 1.0, step, -step)
+    return np.vstack([base, base + np.diag(moves)])
