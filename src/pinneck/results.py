@@ -61,15 +61,19 @@ def compute_channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[s
     model, data, neck = dyn.model, dyn.data, system.neck
     n = system.n
     count = t.size
-    out: dict[str, np.ndarray] = {}
+    # One (count, len(axes)) array per channel group, filled row by row; split into one
+    # array per channel at the end (in the groups' first-use order, the columns' order).
+    groups: dict[str, tuple[tuple[str, ...], np.ndarray]] = {}
 
     def put(name: str, i: int, vec: np.ndarray, axes: tuple[str, ...] = _XYZ) -> None:
-        for k, ax in enumerate(axes):
-            key = f"{name}.{ax}"
-            if key not in out:
-                out[key] = np.zeros(count)
-            out[key][i] = vec[k]
+        group = groups.get(name)
+        if group is None:
+            group = groups[name] = (axes, np.zeros((count, len(axes))))
+        group[1][i] = vec
 
+    # Joint coordinates and rates straight from the state: each connection's free
+    # components in COMPONENTS order, zeros for the locked ones.
+    slots = [(c, [COMPONENTS.index(comp) for comp in c.components]) for c in neck.connections]
     r0: dict[str, np.ndarray] = {}
     rel0 = None
     for i in range(count):
@@ -108,17 +112,17 @@ def compute_channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[s
         if system.muscles is not None:
             put("muscles.moment", i, system.muscle_moment(float(t[i]), qn, vn))
         loads = dyn.joint_loads(torso, qn, vn, an)
-        for c, load in zip(neck.connections, loads, strict=True):
-            qfull = np.zeros(6)
-            vfull = np.zeros(6)
-            for k, comp in enumerate(c.components):
-                qfull[COMPONENTS.index(comp)] = qn[c.v_slice][k]
-                vfull[COMPONENTS.index(comp)] = vn[c.v_slice][k]
-            put(f"{c.name}.q", i, qfull, COMPONENTS)
-            put(f"{c.name}.qd", i, vfull, COMPONENTS)
+        for (c, _cols), load in zip(slots, loads, strict=True):
+            if i == 0:  # registered here for the column order; filled after the loop
+                put(f"{c.name}.q", i, np.zeros(6), COMPONENTS)
+                put(f"{c.name}.qd", i, np.zeros(6), COMPONENTS)
             put(f"{c.name}.force", i, load[:3])
             put(f"{c.name}.moment", i, load[3:])
-    return out
+    for c, cols in slots:
+        groups[f"{c.name}.q"][1][:, cols] = y[:n][c.v_slice].T
+        groups[f"{c.name}.qd"][1][:, cols] = y[n:][c.v_slice].T
+    return {f"{name}.{ax}": values[:, k].copy()
+            for name, (axes, values) in groups.items() for k, ax in enumerate(axes)}
 
 
 def _jsonable(obj: Any) -> Any:
