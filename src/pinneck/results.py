@@ -118,6 +118,8 @@ def compute_channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[s
                 put(f"{c.name}.qd", i, np.zeros(6), COMPONENTS)
             put(f"{c.name}.force", i, load[:3])
             put(f"{c.name}.moment", i, load[3:])
+    if count == 0:
+        return {}
     for c, cols in slots:
         groups[f"{c.name}.q"][1][:, cols] = y[:n][c.v_slice].T
         groups[f"{c.name}.qd"][1][:, cols] = y[n:][c.v_slice].T
