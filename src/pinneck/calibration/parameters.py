@@ -56,7 +56,8 @@ UPPER: tuple[str, ...] = ("c1_head", "c2_c1")
 
 _MOR = ("Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
         "{what} of order {value}; stiffening beyond ±{stop} mm assumed (not measured)")
-#: Literature translation stiffnesses (not fitted) and their damping.
+#: Literature translation stiffnesses and their damping, not fitted, except x's k1: the
+#: assumed 2e8 N/m² here is replaced by the fitted ``shear_k1`` (:func:`tissue_dict`).
 TRANSLATIONS: Mapping[str, dict[str, Any]] = {
     "x": dict(k0=6.0e4, k1=2.0e8, c0=200.0, c1=1.0e5, xmin=-0.001, xmax=0.001,
               source=_MOR.format(what="antero-posterior shear stiffness", value="60 N/mm",
