@@ -112,7 +112,7 @@ def compute_channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[s
         if system.muscles is not None:
             put("muscles.moment", i, system.muscle_moment(float(t[i]), qn, vn))
         loads = dyn.joint_loads(torso, qn, vn, an)
-        for (c, _cols), load in zip(slots, loads, strict=True):
+        for c, load in zip(neck.connections, loads, strict=True):
             if i == 0:  # registered here for the column order; filled after the loop
                 put(f"{c.name}.q", i, np.zeros(6), COMPONENTS)
                 put(f"{c.name}.qd", i, np.zeros(6), COMPONENTS)
