@@ -28,6 +28,8 @@ from pinneck.signals import check_signal, check_time, resultant
 #: Largest head acceleration [g] accepted without an explicit ``units="g"``. A human head in a
 #: crash stays far below it; a larger value is most likely a signal in m/s².
 MAX_PLAUSIBLE_HEAD_G = 1000.0
+#: HIC values of two windows closer than this (relative) are a tie [-].
+_TIE_RTOL = 1e-12
 #: Units accepted for the acceleration argument of :func:`hic`.
 ACCELERATION_UNITS: tuple[str, ...] = ("g", "m/s^2")
 
@@ -103,8 +105,11 @@ def hic(
             break
         dv = np.maximum(velocity[lag:] - velocity[:-lag], 0.0)
         value = np.where(inside, dt * (dv / dt) ** 2.5, -1.0)
-        i = int(np.argmax(value))
-        if value[i] > best:
+        top = float(value.max())
+        # Windows within rounding of the best are ties: the earliest one wins, and across
+        # lags the shorter one, so that shifting the time axis cannot change the window.
+        i = int(np.flatnonzero(value >= top - _TIE_RTOL * abs(top))[0])
+        if value[i] > best * (1.0 + _TIE_RTOL):
             best, best_i, best_j = float(value[i]), i, i + lag
     t1, t2 = float(t[best_i]), float(t[best_j])
     mean = float((velocity[best_j] - velocity[best_i]) / (t2 - t1))
