@@ -141,7 +141,7 @@ def test_bdf_loop_takes_scipys_steps(rtol: float) -> None:
     t_eval = np.linspace(0.0, 0.08, 41)
     ref = solve_ivp(compiled.rhs, (0.0, 0.08), np.zeros(2 * n), method="BDF", t_eval=t_eval,
                     rtol=rtol, atol=rtol * 1e-2, jac=compiled.jacobian)
-    it = core._load()[0].Integrator(compiled, 0.0, np.zeros(2 * n), 0.08, rtol, rtol * 1e-2,
+    it = core._load()[0].ScipyBdf(compiled, 0.0, np.zeros(2 * n), 0.08, rtol, rtol * 1e-2,
                                     np.inf, t_eval)
     assert it.advance(np.inf) == 1
     t, y = it.solution()

@@ -5,55 +5,40 @@
 // linear algebra run without Python. The Newton systems (I - c J) dx = b are solved by the
 // system (NeckCore::factor and solve: the second-order form M - c Dv - c^2 Dq of size n
 // rather than 2n). tests/test_core.py checks it against scipy's BDF on the same right-hand
-// side.
+// side. method = "CORE" runs the CVODE-style loop of cvbdf.hpp; this one is kept as the
+// baseline of benchmarks/bench_core.py and of the tests.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
-#include <vector>
-#if defined(__SSE__) || defined(_M_X64)
-#include <xmmintrin.h>
-#endif
+
+#include "driver.hpp"
 
 namespace pinneck {
 
-// Flush denormal numbers to zero while the loop runs (restored after): the torso tables give
-// angular rates of 1e-61 rad/s whose products underflow, and x86 arithmetic on denormals is
-// some 100 times slower. Values below 2.2e-308 change no result.
-struct FlushDenormals {
-#if defined(__SSE__) || defined(_M_X64)
-  unsigned int saved;
-  FlushDenormals() : saved(_mm_getcsr()) { _mm_setcsr(saved | 0x8040); }
-  ~FlushDenormals() { _mm_setcsr(saved); }
-#endif
-};
-
 template <class System>
-class Bdf {
+class Bdf : public Driver<Bdf<System>, System> {
+  using Base = Driver<Bdf<System>, System>;
+  friend Base;
+
  public:
+  using Base::t;
+  using Base::nfev;
+  using Base::njev;
+  using Base::nlu;
+  using Base::message;
+  using Base::status;
   static constexpr int kMaxOrder = 5;
   static constexpr int kNewtonMaxIter = 4;
   static constexpr double kMinFactor = 0.2;
   static constexpr double kMaxFactor = 10.0;
 
-  // status: 0 running, 1 reached t_bound, 2 a terminal event, -1 failed
-  int status = 0;
-  std::string message;
-  long nfev = 0, njev = 0, nlu = 0, steps = 0;
-  std::vector<double> ts;
-  std::vector<Eigen::VectorXd> ys;
-  double t_event = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd y_event;
-  double t = 0.0;
-
   Bdf(System& sys, double t0, const Eigen::VectorXd& y0, double t_bound, double rtol,
       double atol, double max_step, const Eigen::VectorXd& t_eval)
-      : sys_(sys), n_(static_cast<int>(y0.size())), t_bound_(t_bound), rtol_(rtol),
-        atol_(atol), max_step_(max_step), t_eval_(t_eval) {
-    t = t0;
+      : Base(sys, t0, t_bound, t_eval), n_(static_cast<int>(y0.size())), rtol_(rtol),
+        atol_(atol), max_step_(max_step) {
     y_ = y0;
     f_.resize(n_);
     rhs(t, y_, f_);
@@ -75,59 +60,20 @@ class Bdf {
     if (t_bound_ == t) status = 1;
   }
 
-  // Step until t >= t_stop or the run ends; returns the status.
-  int advance(double t_stop) {
-    const FlushDenormals ftz;
-    while (status == 0 && t < t_stop) {
-      const double t_old = t;
-      if (!step()) {
-        status = -1;
-        message = "Required step size is less than spacing between numbers.";
-        break;
-      }
-      ++steps;
-      double t_hi = t;
-      const double g_new = sys_.event(y_);
-      bool hit = false;
-      if ((g_ <= 0 && g_new >= 0) || (g_ >= 0 && g_new <= 0)) {
-        hit = true;
-        t_hi = locate_event(t_old, t);
-        t_event = t_hi;
-        y_event = dense(t_hi);
-      }
-      g_ = g_new;
-      while (te_i_ < t_eval_.size() && t_eval_[te_i_] <= t_hi) {
-        ts.push_back(t_eval_[te_i_]);
-        ys.push_back(dense(t_eval_[te_i_]));
-        ++te_i_;
-      }
-      if (hit) {
-        status = 2;
-        t = t_hi;
-      } else if (t == t_bound_) {
-        status = 1;
-      }
-    }
-    return status;
-  }
-
  private:
-  System& sys_;
+  using Base::g_;
+  using Base::rhs;
+  using Base::sys_;
+  using Base::t_bound_;
   int n_;
-  double t_bound_, rtol_, atol_, max_step_;
-  Eigen::VectorXd t_eval_;
-  Eigen::Index te_i_ = 0;
+  double rtol_, atol_, max_step_;
   Eigen::VectorXd y_, f_;
-  double h_abs_ = 0.0, newton_tol_ = 0.0, g_ = 1.0;
+  double h_abs_ = 0.0, newton_tol_ = 0.0;
   double gamma_[kMaxOrder + 1], alpha_[kMaxOrder + 1], error_const_[kMaxOrder + 1];
   Eigen::MatrixXd D_;
   int order_ = 1, n_equal_steps_ = 0;
   bool lu_valid_ = false;
 
-  void rhs(double tt, const Eigen::VectorXd& y, Eigen::VectorXd& f) {
-    ++nfev;
-    sys_.rhs(tt, y, f);
-  }
   void jacobian(double tt, const Eigen::VectorXd& y) {
     ++njev;
     sys_.newton_data(tt, y);
@@ -208,6 +154,8 @@ class Bdf {
     lu_valid_ = true;
   }
 
+  const Eigen::VectorXd& current() const { return y_; }
+
   bool step() {  // BDF._step_impl
     const double tt = t;
     const double min_step =
@@ -231,7 +179,10 @@ class Bdf {
     double error_norm = 0.0, safety = 0.0, t_new = tt;
     bool accepted = false;
     while (!accepted) {
-      if (h_abs < min_step) return false;
+      if (h_abs < min_step) {
+        message = "Required step size is less than spacing between numbers.";
+        return false;
+      }
       double h = h_abs;
       t_new = tt + h;
       if (t_new - t_bound_ > 0) {
@@ -326,18 +277,6 @@ class Bdf {
       y += D_.col(k + 1) * p;
     }
     return y;
-  }
-
-  // solve_event_equation: the crossing of the event in (t_old, t_new] (bisection, 4 eps).
-  double locate_event(double lo, double hi) const {
-    const double g_lo = g_;
-    const double eps = std::numeric_limits<double>::epsilon();
-    for (int k = 0; k < 200 && hi - lo > 4 * eps * std::max(1.0, std::abs(hi)); ++k) {
-      const double mid = 0.5 * (lo + hi);
-      const double g_mid = sys_.event(dense(mid));
-      if ((g_lo > 0) == (g_mid > 0)) lo = mid; else hi = mid;
-    }
-    return hi;
   }
 };
 

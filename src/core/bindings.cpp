@@ -5,10 +5,13 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 
 #include "bdf.hpp"
+#include "cvbdf.hpp"
+#include "linear_ode.hpp"
 #include "neck_core.hpp"
 
 namespace nb = nanobind;
@@ -28,7 +31,47 @@ pinneck::Poly make_poly(const Vec& x, const Mat& c) {
   return p;
 }
 
-using Integrator = pinneck::Bdf<pinneck::NeckCore>;
+// The attributes every integrator shows, and its solution at the output times reached.
+template <class It, class Class>
+void bind_results(Class& cls) {
+  cls.def("advance", &It::advance, "t_stop"_a, nb::call_guard<nb::gil_scoped_release>())
+      .def_ro("status", &It::status)
+      .def_ro("message", &It::message)
+      .def_ro("nfev", &It::nfev)
+      .def_ro("njev", &It::njev)
+      .def_ro("nlu", &It::nlu)
+      .def_ro("steps", &It::steps)
+      .def_ro("t", &It::t)
+      .def_ro("t_event", &It::t_event)
+      .def_ro("y_event", &It::y_event)
+      .def("solution", [](const It& it) {
+        const Eigen::Index k = static_cast<Eigen::Index>(it.ts.size());
+        Vec t(k);
+        Mat y(it.ys.empty() ? 0 : it.ys[0].size(), k);
+        for (Eigen::Index i = 0; i < k; ++i) {
+          t[i] = it.ts[i];
+          y.col(i) = it.ys[i];
+        }
+        return std::make_tuple(t, y);
+      });
+}
+
+// The CVODE-style loop (cvbdf.hpp) on a system: atol one value per component or one for all.
+template <class System>
+void bind_cvbdf(nb::module_& m, const char* name) {
+  using It = pinneck::Cvbdf<System>;
+  nb::class_<It> cls(m, name);
+  cls.def(nb::init<System&, double, const Vec&, double, double, const Vec&, double,
+                   const Vec&>(),
+          "system"_a, "t0"_a, "y0"_a, "t_bound"_a, "rtol"_a, "atol"_a, "max_step"_a,
+          "t_eval"_a, nb::keep_alive<1, 2>(), nb::call_guard<nb::gil_scoped_release>())
+      .def_ro("error_test_failures", &It::error_test_failures)
+      .def_ro("convergence_failures", &It::convergence_failures)
+      .def_ro("newton_iterations", &It::newton_iterations);
+  bind_results<It>(cls);
+}
+
+using ScipyBdf = pinneck::Bdf<pinneck::NeckCore>;
 
 }  // namespace
 
@@ -175,30 +218,25 @@ NB_MODULE(_core, m) {
         return out;
       });
 
-  nb::class_<Integrator>(m, "Integrator")
-      .def(nb::init<pinneck::NeckCore&, double, const Vec&, double, double, double, double,
-                    const Vec&>(),
-           "core"_a, "t0"_a, "y0"_a, "t_bound"_a, "rtol"_a, "atol"_a, "max_step"_a,
-           "t_eval"_a, nb::keep_alive<1, 2>(), nb::call_guard<nb::gil_scoped_release>())
-      .def("advance", &Integrator::advance, "t_stop"_a,
-           nb::call_guard<nb::gil_scoped_release>())
-      .def_ro("status", &Integrator::status)
-      .def_ro("message", &Integrator::message)
-      .def_ro("nfev", &Integrator::nfev)
-      .def_ro("njev", &Integrator::njev)
-      .def_ro("nlu", &Integrator::nlu)
-      .def_ro("steps", &Integrator::steps)
-      .def_ro("t", &Integrator::t)
-      .def_ro("t_event", &Integrator::t_event)
-      .def_ro("y_event", &Integrator::y_event)
-      .def("solution", [](const Integrator& it) {
-        const Eigen::Index k = static_cast<Eigen::Index>(it.ts.size());
-        Vec t(k);
-        Mat y(it.ys.empty() ? 0 : it.ys[0].size(), k);
-        for (Eigen::Index i = 0; i < k; ++i) {
-          t[i] = it.ts[i];
-          y.col(i) = it.ys[i];
-        }
-        return std::make_tuple(t, y);
+  // scipy's BDF, step for step (bdf.hpp): the baseline of the tests and benchmarks
+  nb::class_<ScipyBdf> scipy_bdf(m, "ScipyBdf");
+  scipy_bdf.def(nb::init<pinneck::NeckCore&, double, const Vec&, double, double, double, double,
+                         const Vec&>(),
+                "core"_a, "t0"_a, "y0"_a, "t_bound"_a, "rtol"_a, "atol"_a, "max_step"_a,
+                "t_eval"_a, nb::keep_alive<1, 2>(), nb::call_guard<nb::gil_scoped_release>());
+  bind_results<ScipyBdf>(scipy_bdf);
+  bind_cvbdf<pinneck::NeckCore>(m, "Integrator");
+
+  nb::class_<pinneck::LinearOde>(m, "LinearOde")
+      .def("__init__", [](pinneck::LinearOde* self, const Mat& a, double limit) {
+        new (self) pinneck::LinearOde();
+        self->a = a;
+        self->limit = limit;
+      }, "a"_a, "limit"_a = std::numeric_limits<double>::infinity())
+      .def("rhs", [](pinneck::LinearOde& s, double t, const Vec& y) {
+        Vec f;
+        s.rhs(t, y, f);
+        return f;
       });
+  bind_cvbdf<pinneck::LinearOde>(m, "LinearIntegrator");
 }

@@ -4,9 +4,12 @@ The extension module ``pinneck._core`` (``src/core/``, built by the package's ow
 scikit-build-core and nanobind against the ``pin`` wheel's Pinocchio) holds the compiled twin
 of :class:`pinneck.simulate.NeckSystem` (torso motion, stop law, muscles, ABA with the
 prescribed torso, the Jacobian from Pinocchio's RNEA derivatives) and the integration loop:
-scipy's variable-order BDF, step for step, with its error control, dense output and event
-location, its Newton systems solved in the second-order form M - c Dv - c² Dq (size n, not
-2n). The GIL is released while it runs, so that threads run runs in parallel.
+the variable-order BDF of SUNDIALS CVODE in fixed-leading-coefficient Nordsieck form
+(``src/core/cvbdf.hpp``: CVODE's step, order, Jacobian and factorization reuse heuristics),
+with dense output and event location, its Newton systems solved in the second-order form
+M - c Dv - c² Dq (size n, not 2n). The GIL is released while it runs, so that threads run
+runs in parallel. ``loop="scipy"`` runs the port of scipy's BDF kept as the baseline
+(``src/core/bdf.hpp``; benchmarks/bench_core.py, tests/test_core.py).
 
 The Python implementation stays the slow, obviously-correct twin; ``tests/test_core.py``
 holds the two together. When the extension is missing (no compiler at install time, a
@@ -32,8 +35,10 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: The method name in :class:`pinneck.simulate.IntegrationOptions`.
 NAME = "CORE"
-#: The Python method a CORE run falls back to (the same algorithm, on the Python twin).
+#: The Python method a CORE run falls back to (a BDF, on the Python twin).
 FALLBACK = "BDF"
+#: The compiled integration loops: CVODE's algorithm (the default) and scipy's BDF.
+LOOPS = ("cvode", "scipy")
 
 _JOINT_TYPES = {"JointModelFreeFlyer": 0, "JointModelRX": 1, "JointModelRY": 2,
                 "JointModelRZ": 3, "JointModelPX": 4, "JointModelPY": 5, "JointModelPZ": 6}
@@ -232,8 +237,8 @@ def build(system: NeckSystem, *, translation_limit: float = 0.05,
 
 def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
           y0: np.ndarray, *, progress: Callable[[float], None] | None = None,
-          budget: Any = None) -> CvodeSolution:
-    """Integrate a system with the compiled core (its BDF), output at ``t_eval``.
+          budget: Any = None, loop: str = "cvode") -> CvodeSolution:
+    """Integrate a system with the compiled core, output at ``t_eval``.
 
     Args:
         system: A system :func:`unsupported` accepts (its ``nfev`` is not counted).
@@ -244,18 +249,26 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
             returns to Python between chunks); None: one call into C++ for the whole run.
         budget: A :class:`pinneck.checks.run.RunBudget`, told of every step (between
             chunks of t_end / 50: it raises BudgetError past max_steps or time_budget_s).
+        loop: ``"cvode"`` (CVODE's BDF, the default) or ``"scipy"`` (scipy's BDF, step for
+            step: the baseline of the benchmarks).
 
     Returns:
         The fields of solve_ivp's result that :func:`pinneck.simulate.simulate` reads
         (status 1: the divergence event stopped it at ``t_events[0][0]``).
     """
+    if loop not in LOOPS:
+        raise ValueError(f"loop must be one of {', '.join(LOOPS)}, got {loop!r}")
     module, _ = _load()
     core = build(system, translation_limit=options.translation_limit,
                  rotation_limit=options.rotation_limit)
     max_step = options.max_step if math.isfinite(options.max_step) else math.inf
-    it = module.Integrator(core, 0.0, np.asarray(y0, dtype=float), float(options.t_end),
-                           float(options.rtol), float(options.atol), max_step,
-                           np.asarray(t_eval, dtype=float))
+    y0 = np.asarray(y0, dtype=float)
+    args = (0.0, y0, float(options.t_end), float(options.rtol))
+    rest = (max_step, np.asarray(t_eval, dtype=float))
+    if loop == "scipy":
+        it = module.ScipyBdf(core, *args, float(options.atol), *rest)
+    else:
+        it = module.Integrator(core, *args, np.full(y0.size, float(options.atol)), *rest)
     if progress is None and budget is None:
         it.advance(math.inf)
     else:
