@@ -3,9 +3,11 @@
 Run: ``python benchmarks/bench_core.py [--quick] [--calibrate]``. Prints, each measured in
 this process side by side with today's Python path (times: best of interleaved repeats):
 
-1. the default scenario's integration at rtol 1e-4 (BDF, CVODE, CORE): wall time, times real
-   time, right-hand sides, head-rotation error against a tight reference (CORE at rtol 1e-10,
-   itself checked against scipy's BDF at rtol 1e-9 on the Python twin);
+1. the default scenario's integration at rtol 1e-4 (BDF, CVODE, CORE, and CORE with the
+   compiled port of scipy's BDF loop it had before: ``core.solve(loop="scipy")``): wall time,
+   times real time, right-hand sides, Jacobians, factorizations, head-rotation error against
+   a tight reference (CORE at rtol 1e-10, itself checked against scipy's BDF at rtol 1e-9 on
+   the Python twin);
 2. one right-hand side against one ABA of the model (C++: both timed in C++; Python: the
    NeckSystem against ``pin.aba``);
 3. ``import pinneck``, ``pinneck --help`` and ``pinneck run`` of the main job (fresh
@@ -20,6 +22,7 @@ MuJoCo: ``benchmarks/bench_mujoco.py`` (it has a CORE row).
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import subprocess
 import sys
@@ -38,16 +41,26 @@ from pinneck.simulate import IntegrationOptions, NeckSystem, simulate
 SPEC = Path(__file__).resolve().parent / "sweep_200.toml"
 
 
+SCIPY_LOOP = "CORE (scipy loop)"
+
+
 def _integrate(sc, method: str, rtol: float, atol: float):
-    opts = replace(sc.options, method=method, rtol=rtol, atol=atol)
-    return simulate(sc.model, sc.tissue, sc.motion, options=opts, gravity=sc.gravity)
+    loop = "scipy" if method == SCIPY_LOOP else "cvode"
+    opts = replace(sc.options, method="CORE" if loop == "scipy" else method, rtol=rtol,
+                   atol=atol)
+    solve = core.solve
+    core.solve = functools.partial(solve, loop=loop)  # simulate() calls core.solve
+    try:
+        return simulate(sc.model, sc.tissue, sc.motion, options=opts, gravity=sc.gravity)
+    finally:
+        core.solve = solve
 
 
 def integration(repeat: int) -> list[tuple]:
     sc = load_scenario(NBDL)
     ref = _integrate(sc, "CORE", 1e-10, 1e-12)["head.rot.y"]
     check = _integrate(sc, "BDF", 1e-9, 1e-11)["head.rot.y"]
-    methods = ["BDF", "CVODE", "CORE"]
+    methods = ["BDF", "CVODE", SCIPY_LOOP, "CORE"]
     best = dict.fromkeys(methods, np.inf)
     runs = {}
     for _ in range(repeat):  # interleaved
@@ -61,11 +74,14 @@ def integration(repeat: int) -> list[tuple]:
         err = float(np.max(np.abs(runs[m]["head.rot.y"] - ref)))
         rows.append((m, info["engine"], f"{best[m] * 1e3:.1f}",
                      f"{sc.options.t_end / best[m]:.2f}", info["nfev"], info["njev"],
-                     f"{err:.2e}", f"{best['BDF'] / best[m]:.1f}x"))
+                     info["nlu"] if info["nlu"] >= 0 else "", f"{err:.2e}",
+                     f"{best['BDF'] / best[m]:.1f}x", f"{best[SCIPY_LOOP] / best[m]:.2f}x"))
+    print(f"load: {os.getloadavg()[0]:.1f}")
     print("1. Default scenario (examples/nbdl_15g_frontal.toml, 0.299 s simulated), rtol 1e-4,"
           " atol 1e-6; target CORE <= 37 ms (>= 8x real time), error <= 1e-4 rad")
     print(table(rows, ("method", "engine", "integration [ms]", "x real time", "RHS",
-                       "Jacobians", "head rot err [rad]", "vs BDF")))
+                       "Jacobians", "LU", "head rot err [rad]", "vs BDF",
+                       "vs scipy loop")))
     print(f"   reference: CORE rtol 1e-10; its distance to scipy BDF rtol 1e-9 (Python twin): "
           f"{np.max(np.abs(check - ref)):.1e} rad")
     return rows
@@ -186,11 +202,13 @@ def calibration() -> None:
           "over 11 min in issue 14)")
 
 
-def main(quick: bool = False, calibrate: bool = False) -> None:
+def main(quick: bool = False, calibrate: bool = False, only_integration: bool = False) -> None:
     if not core.available():
         sys.exit(f"the compiled core is not available: {core.why_unavailable()}")
     print(f"load: {os.getloadavg()[0]:.1f} (2 cores; other jobs share the machine)\n")
     integration(3 if quick else 5)
+    if only_integration:
+        return
     rhs_cost()
     startup(3 if quick else 5)
     sweeps(40 if quick else 100)
@@ -203,5 +221,6 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--calibrate", action="store_true", help="also time the default fit")
+    ap.add_argument("--integration", action="store_true", help="only figure 1")
     a = ap.parse_args()
-    main(a.quick, a.calibrate)
+    main(a.quick, a.calibrate, a.integration)

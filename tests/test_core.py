@@ -318,3 +318,60 @@ def test_core_runs_keep_the_run_budget(head_neck: pinneck.NeckModel,
         pinneck.simulate(head_neck, tissue, SLED, options=IntegrationOptions(
             t_end=0.05, max_steps=10, method="CORE"))
     assert info.value.limit == "max_steps" and 0.0 < info.value.time < 0.05
+
+
+@needs_core
+def test_default_scenario_within_issue_14s_budget() -> None:
+    """Issue 14's acceptance on the default scenario (examples/nbdl_15g_frontal.toml, rtol
+    1e-4, atol 1e-6), counted rather than timed: CORE (CVODE's algorithm in C++) needs no
+    more than 10 % more right-hand sides than SUNDIALS CVODE itself on the Python twin (run
+    here when scikit-sundae is installed; else its count measured in docs/benchmarks.md,
+    3 883), fewer than scipy's BDF loop (the core's loop before), and its head rotation is
+    within 1e-4 rad of a tight reference (CORE at rtol 1e-10: within 1.5e-9 rad of scipy's
+    BDF at rtol 1e-9 on the Python twin, benchmarks/bench_core.py)."""
+    from pinneck import cvode
+
+    sc = load_scenario("examples/nbdl_15g_frontal.toml")
+
+    def run(method: str, rtol: float, atol: float) -> pinneck.Result:
+        opts = replace(sc.options, method=method, rtol=rtol, atol=atol)
+        return pinneck.simulate(sc.model, sc.tissue, sc.motion, options=opts,
+                                gravity=sc.gravity)
+
+    res = run("CORE", 1e-4, 1e-6)
+    info = res.meta["integration"]
+    assert info["engine"] == "compiled"
+    cvode_nfev = (run("CVODE", 1e-4, 1e-6).meta["integration"]["nfev"] if cvode.available()
+                  else 3883)
+    assert info["nfev"] <= 1.1 * cvode_nfev, (info["nfev"], cvode_nfev)
+    system = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity)
+    opts = replace(sc.options, rtol=1e-4, atol=1e-6)
+    t_eval = np.arange(0.0, opts.t_end, opts.dt_out)
+    y0 = np.zeros(2 * system.n)
+    scipy_loop = core.solve(system, opts, t_eval, y0, loop="scipy")
+    assert info["nfev"] < scipy_loop.nfev and info["njev"] < scipy_loop.njev
+    ref = run("CORE", 1e-10, 1e-12)
+    assert np.max(np.abs(res["head.rot.y"] - ref["head.rot.y"])) <= 1e-4
+
+
+@needs_core
+def test_divergence_matches_the_python_path() -> None:
+    """A limp neck (no tissue, no preload) collapses under gravity: CORE stops with the
+    message, time and joint that scipy's BDF on the Python twin gives (time within 1e-4 s:
+    both locate the limit crossing on their interpolants at rtol 1e-6)."""
+    from pinneck.exceptions import IntegrationError
+
+    limp = pinneck.tissue.tissue_from_dict({"defaults": {
+        c: dict(k0=0.0, k1=0.0, c0=0.0, c1=0.0, xmin=-1.0, xmax=1.0)
+        for c in ("x", "y", "z", "rx", "ry", "rz")}}, source="limp.toml")
+    neck = pinneck.load_model("head_neck", lock="plane")
+    errors = {}
+    for method in ("CORE", "BDF"):
+        with pytest.raises(IntegrationError) as info:
+            pinneck.simulate(neck, limp, TorsoMotion(), options=IntegrationOptions(
+                t_end=1.0, method=method), preload=False)
+        errors[method] = info.value
+    mine, theirs = errors["CORE"], errors["BDF"]
+    assert mine.joint == theirs.joint and mine.joint in str(mine)
+    assert "diverged at t = " in str(mine) and "diverged at t = " in str(theirs)
+    assert abs(mine.time - theirs.time) < 1e-4, (mine.time, theirs.time)
