@@ -78,10 +78,11 @@ endif()
 find_package(nanobind CONFIG REQUIRED)
 
 # The pinocchio_default library already holds the double-precision algorithms
-# (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION), so neck_core.cpp does not instantiate them.
+# (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION), so the core's files do not instantiate them.
+# The integrators (cvbdf.hpp, bdf.hpp, driver.hpp) are header-only, compiled in bindings.cpp.
 # No -march=native: Eigen's alignment must match the wheel's library.
 nanobind_add_module(_core NB_STATIC src/core/bindings.cpp src/core/neck_core.cpp
-                    src/core/motion.cpp)
+                    src/core/jacobian.cpp src/core/channels.cpp src/core/motion.cpp)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_default Eigen3::Eigen)
 target_compile_definitions(_core PRIVATE PINNECK_PINOCCHIO_VERSION="${pinocchio_VERSION}")
 target_compile_options(_core PRIVATE -O3)

@@ -15,6 +15,8 @@ from __future__ import annotations
 import os
 import threading
 from dataclasses import replace
+from importlib.resources import files
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,6 +25,7 @@ from scipy.integrate import solve_ivp
 import pinneck
 from pinneck import core
 from pinneck.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile
+from pinneck.posture import head_level_posture
 from pinneck.scenario import load_scenario
 from pinneck.seed_tables import STANDARD_GRAVITY
 from pinneck.simulate import IntegrationOptions, NeckSystem
@@ -53,9 +56,18 @@ def _systems() -> list[tuple[str, NeckSystem]]:
     for mode in (Unloading.ZERO, Unloading.SMOOTH_ZERO):
         out.append((mode.value, NeckSystem(nbdl.model, replace(nbdl.tissue, unloading=mode),
                                            TURN)))
+    # a start posture (pinneck.posture): the stop law about q0, the torso pitched by 25 deg
+    # (OffsetAngle), the muscles' reference the posture's head; with and without a rotation
+    neck = pinneck.load_model("head_neck", lock="plane")
+    posture = head_level_posture(neck, nbdl.tissue, np.radians(25.0))
+    for label, motion in (("posture-turn", PITCH), ("posture-sled", SLED)):
+        out.append((label, NeckSystem(neck, nbdl.tissue, posture.torso_motion(motion),
+                                      gravity=True, posture=posture)))
     return out
 
 
+PITCH = TorsoMotion(translation=(HalfSine(80.0, 0.05), ZeroProfile(), ZeroProfile()),
+                    rotation=AngleProfile(T, np.array([0.0, -0.01, -0.05, -0.2, -0.25])))
 SYSTEMS = _systems()
 
 
@@ -259,12 +271,29 @@ def test_contacts_fall_back_to_python(capsys: pytest.CaptureFixture[str],
     assert "head contacts" in err or "not installed" in err
 
 
-def test_start_posture_falls_back_to_python() -> None:
-    """A start posture (pinneck.posture: the stop law about q0) is not compiled."""
-    system = _sled_system()
-    assert core.unsupported(system) == ""
-    system.q0 = np.zeros(system.n)
-    assert "posture" in core.unsupported(system)
+def test_start_posture_is_compiled() -> None:
+    """A start posture (pinneck.posture: the stop law about q0, the torso's start pitch) runs
+    in the core (its RHS, Jacobian, torso and channels are among SYSTEMS above)."""
+    for name, system in SYSTEMS:
+        if name.startswith("posture"):
+            assert system.q0 is not None and core.unsupported(system) == "", name
+
+
+@needs_core
+def test_stemper_case_runs_compiled_as_python_bdf() -> None:
+    """The validation catalogue's Stemper 2004 case (a 25 deg start posture, rear pulse) runs
+    compiled, and agrees with scipy's BDF on the Python twin within the tolerance (both at
+    rtol 1e-6: 3e-5 of each channel's peak, as in test_core_run_agrees_with_python_bdf)."""
+    sc = load_scenario(Path(str(files("pinneck") / "data" / "cases"
+                                / "stemper2004_rear_1.8mps.toml")))
+    assert sc.posture is not None
+    runs = {m: replace(sc, options=replace(sc.options, method=m, rtol=1e-6, atol=1e-8)).run()
+            for m in ("CORE", "BDF")}
+    a, b = runs["CORE"], runs["BDF"]
+    assert a.meta["integration"]["engine"] == "compiled"
+    for key in ("head.rot.y", "c3_c2.q.ry", "head.acc.x", "c1_head.moment.y"):
+        scale = np.max(np.abs(b[key]))
+        np.testing.assert_allclose(a[key], b[key], rtol=0, atol=3e-5 * scale, err_msg=key)
 
 
 @pytest.mark.parametrize("change, needle", [

@@ -115,7 +115,8 @@ NB_MODULE(_core, m) {
         a.lo = lo;
         a.hi = hi;
         return a;
-      });
+      })
+      .def_rw("offset", &pinneck::Angle::offset);
 
   nb::class_<pinneck::Motion>(m, "Motion")
       .def("__init__", [](pinneck::Motion* self, const pinneck::Profile& tx,
@@ -150,7 +151,8 @@ NB_MODULE(_core, m) {
               const Vec& gravity, const Mat& stop,
               const Vec& band, int unloading, bool muscles, double kp, double kd,
               double max_moment, const IVec& muscle_axes, const Mat& r0t, int head_joint,
-              const IVec& off, const Vec& limits, const pinneck::Motion& motion) {
+              const IVec& off, const Vec& limits, const Vec& q0,
+              const pinneck::Motion& motion) {
              pinneck::Spec s;
              s.tree = tree;
              s.chain = chain;
@@ -167,6 +169,7 @@ NB_MODULE(_core, m) {
              s.head_joint = head_joint;
              s.off = off;
              s.limits = limits;
+             s.q0 = q0;
              new (self) pinneck::NeckCore(s, motion);
            })
       .def_prop_ro("n", &pinneck::NeckCore::n)

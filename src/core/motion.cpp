@@ -80,20 +80,22 @@ void Profile::avp(double t, double& acc, double& vel, double& pos) {
   }
 }
 
-void Angle::eval(double t, double& th, double& dth, double& ddth) {  // AngleProfile.__call__
+// AngleProfile.__call__ (plus OffsetAngle's offset)
+void Angle::eval(double t, double& th, double& dth, double& ddth) {
   if (none) {
-    th = dth = ddth = 0.0;
+    th = offset;
+    dth = ddth = 0.0;
     return;
   }
   const double tc = std::min(std::max(t, lo), hi);
   if (tc != t) {
-    th = f(tc);
+    th = f(tc) + offset;
     dth = ddth = 0.0;
     return;
   }
   double dt;
   const int i = f.piece(t, dt);
-  th = f.at_piece(i, dt);
+  th = f.at_piece(i, dt) + offset;
   dth = d1.at_piece(i, dt);
   ddth = d2.at_piece(i, dt);
 }

@@ -37,9 +37,10 @@ struct Profile {
   void avp(double t, double& acc, double& vel, double& pos);
 };
 
-// The torso's rotation angle [rad] (AngleProfile).
+// The torso's rotation angle [rad] (AngleProfile; plus offset: pinneck.posture.OffsetAngle).
 struct Angle {
   bool none = true;
+  double offset = 0.0;  // start angle [rad] added to the profile
   Poly f, d1, d2;
   double lo = 0.0, hi = 0.0;
   void eval(double t, double& th, double& dth, double& ddth);
@@ -81,6 +82,7 @@ struct Spec {
   int head_joint = 0;  // joint of the head (model)
   IVec off;          // velocity columns that do not support the head
   Vec limits;        // (n,) divergence limit per coordinate [m or rad]
+  Vec q0;            // (n,) the start posture, the stop law's neutral (pinneck.posture)
 };
 
 class NeckCore {

@@ -48,11 +48,9 @@ _UNLOADING = {"zero": 0, "smooth_zero": 1, "elastic": 2}
 KNOWN_ATTRIBUTES = frozenset({
     "neck", "tissue", "motion", "dynamics", "params", "unloading", "n", "preload", "muscles",
     "nfev", "_limits", "_names", "_torso_values", "_t_torso", "_motion_of_cache", "_stop",
-    "_stop_key", "_limit_cache", "_torso_qv", "_tau"})
+    "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift"})
 #: Attributes of a NeckSystem that switch a feature the core does not have on when not None.
-OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.contact) are not compiled",
-                 "q0": "a start posture (pinneck.posture) is not compiled",
-                 "_shift": "a start posture (pinneck.posture) is not compiled"}
+OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.contact) are not compiled"}
 #: Fields of IntegrationOptions the core knows.
 KNOWN_OPTIONS = frozenset({"t_end", "rtol", "atol", "method", "dt_out", "max_step",
                            "translation_limit", "rotation_limit", "max_t_end", "max_samples",
@@ -107,6 +105,7 @@ def unsupported(system: NeckSystem, options: IntegrationOptions | None = None) -
     from pinneck.dynamics import HybridDynamics
     from pinneck.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile
     from pinneck.excitation.profiles import SplineProfile
+    from pinneck.posture import OffsetAngle
     from pinneck.simulate import NeckSystem
 
     if type(system) is not NeckSystem or type(system.dynamics) is not HybridDynamics:
@@ -137,7 +136,10 @@ def unsupported(system: NeckSystem, options: IntegrationOptions | None = None) -
     if system.unloading.value == "smooth_zero" and system.params.band is None:
         return "smooth_zero unloading without a rate band"
     motion = system.motion
-    if type(motion) is not TorsoMotion or type(motion.rotation) is not AngleProfile:
+    rotation = motion.rotation
+    if type(rotation) is OffsetAngle:  # a start posture's torso pitch
+        rotation = rotation._base
+    if type(motion) is not TorsoMotion or type(rotation) is not AngleProfile:
         return f"torso motion of type {type(motion).__name__} is not compiled"
     for p in motion.translation:
         if type(p) not in (ZeroProfile, HalfSine, SplineProfile):
@@ -163,13 +165,18 @@ def _profile(module: Any, p: Any) -> Any:
 
 
 def _motion(module: Any, motion: Any) -> Any:
-    rot = motion.rotation
+    from pinneck.posture import OffsetAngle
+
+    rot, offset = motion.rotation, 0.0
+    if isinstance(rot, OffsetAngle):
+        rot, offset = rot._base, rot.offset_rad
     if rot._spline is None:
         angle = module.Angle.none()
     else:
         x, c0 = _poly(rot._spline)
         angle = module.Angle.spline(x, c0, _poly(rot._d1)[1], _poly(rot._d2)[1],
                                     rot._range[0], rot._range[1])
+    angle.offset = offset
     tx, ty, tz = (_profile(module, p) for p in motion.translation)
     return module.Motion(tx, ty, tz, angle, np.asarray(motion.axis, dtype=float),
                          np.asarray(motion.driven_point, dtype=float))
@@ -230,8 +237,9 @@ def build(system: NeckSystem, *, translation_limit: float = 0.05,
         args = (False, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.int32), np.eye(3), 0,
                 np.zeros(0, dtype=np.int32))
     limits = np.where(system._limits > 0.5, translation_limit, rotation_limit).astype(float)
+    q0 = np.zeros(n) if system.q0 is None else np.asarray(system.q0, dtype=float)
     return module.Core(tree, chain_tree, np.asarray(chain.gravity.linear, dtype=float), table, band,
-                       _UNLOADING[system.unloading.value], *args, limits,
+                       _UNLOADING[system.unloading.value], *args, limits, q0,
                        _motion(module, system.motion))
 
 

@@ -1,0 +1,85 @@
+// The output channels of pinneck's compiled core (twin of pinneck.channels.compute_channels):
+// kinematics of the frames, the head relative to the torso, the muscle moment and the joint
+// loads by inverse dynamics, one row per output sample.
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/spatial/explog.hpp>
+
+#include "core_impl.hpp"
+
+namespace pinneck {
+
+Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
+                       const Mat& frame_placements, int rel_a, int rel_b,
+                       const IVec& load_joints) {
+  Impl& p = *p_;
+  const int n = p.n;
+  const Eigen::Index nf = frame_joints.size(), nl = load_joints.size();
+  Mat out = Mat::Zero(t.size(), 18 * nf + 6 + 6 * nl);
+  pin::Data kd(p.model), rd(p.model);
+  std::vector<pin::SE3> place(nf);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const Eigen::Matrix4d h = frame_placements.block<4, 4>(4 * f, 0);
+    place[f] = pin::SE3(Eigen::Matrix3d(h.block<3, 3>(0, 0)), Eigen::Vector3d(h.block<3, 1>(0, 3)));
+  }
+  std::vector<Eigen::Matrix3d> r0(nf);
+  Eigen::Matrix3d rel0;
+  Vec an(n), qf(p.model.nq), vf(p.model.nv), af(p.model.nv), tau(n);
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    const Vec yk = y.col(k);
+    p.accelerations(t[k], yk, an);
+    for (int i = 0; i < 7; ++i) qf[i] = p.ts[i];
+    for (int i = 0; i < 6; ++i) {
+      vf[i] = p.ts[7 + i];
+      af[i] = p.ts[13 + i];
+    }
+    qf.tail(n) = yk.head(n);
+    vf.tail(n) = yk.tail(n);
+    af.tail(n) = an;
+    pin::forwardKinematics(p.model, kd, qf, vf, af);
+    auto row = out.row(k);
+    std::vector<Eigen::Matrix3d> rot(nf);
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      const int j = frame_joints[f];
+      const pin::SE3 oMf = kd.oMi[j] * place[f];
+      const pin::Motion vl = place[f].actInv(kd.v[j]);
+      const pin::Motion al = place[f].actInv(kd.a[j]);
+      const Eigen::Matrix3d& r = oMf.rotation();
+      rot[f] = r;
+      if (k == 0) r0[f] = r;
+      const Eigen::Vector3d acc = r * (al.linear() + vl.angular().cross(vl.linear()));
+      row.segment<3>(18 * f) = oMf.translation();
+      row.segment<3>(18 * f + 3) = r * vl.linear();
+      row.segment<3>(18 * f + 6) = acc;
+      row.segment<3>(18 * f + 9) = pin::log3(Eigen::Matrix3d(r * r0[f].transpose()));
+      row.segment<3>(18 * f + 12) = r * vl.angular();
+      row.segment<3>(18 * f + 15) = r * al.angular();
+    }
+    const Eigen::Index base = 18 * nf;
+    if (rel_a >= 0 && rel_b >= 0) {
+      const Eigen::Matrix3d rel = rot[rel_a].transpose() * rot[rel_b];
+      if (k == 0) rel0 = rel;
+      row.segment<3>(base) = pin::log3(Eigen::Matrix3d(rel * rel0.transpose()));
+    }
+    if (p.spec.muscles) {
+      Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+      tau.setZero();
+      p.muscles(yk, tau, nullptr, &moment);
+      row.segment<3>(base + 3) = moment;
+    }
+    pin::rnea(p.model, rd, qf, vf, af);
+    for (Eigen::Index c = 0; c < nl; ++c) {
+      const int j = load_joints[c];
+      const Eigen::Matrix3d r =
+          p.model.jointPlacements[j].rotation().transpose() * rd.liMi[j].rotation();
+      row.segment<3>(base + 6 + 6 * c) = r * rd.f[j].linear();
+      row.segment<3>(base + 9 + 6 * c) = r * rd.f[j].angular();
+    }
+  }
+  return out;
+}
+
+}  // namespace pinneck
