@@ -167,7 +167,8 @@ def _profile(module: Any, p: Any) -> Any:
 def _motion(module: Any, motion: Any) -> Any:
     from pinneck.posture import OffsetAngle
 
-    rot, offset = motion.rotation, 0.0
+    rot: Any = motion.rotation
+    offset = 0.0
     if isinstance(rot, OffsetAngle):
         rot, offset = rot._base, rot.offset_rad
     if rot._spline is None:
