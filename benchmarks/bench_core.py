@@ -14,7 +14,9 @@ this process side by side with today's Python path (times: best of interleaved r
    processes; the run as shipped, BDF, and with ``method = "CORE"``);
 4. sweep throughput (runs/min) with 1 and 2 worker processes, BDF and CORE, and the parallel
    efficiency;
-5. with ``--calibrate``: the default ``pinneck calibrate`` with ``--method CORE`` (minutes).
+5. with ``--calibrate``: the default ``pinneck calibrate`` with ``--method CORE`` (minutes);
+6. with ``--precision``: work against accuracy of the two compiled loops from rtol 1e-3 to
+   1e-6, and of CORE with other error norms (absolute tolerances per kind of coordinate).
 
 MuJoCo: ``benchmarks/bench_mujoco.py`` (it has a CORE row).
 """
@@ -202,11 +204,85 @@ def calibration() -> None:
           "over 11 min in issue 14)")
 
 
-def main(quick: bool = False, calibrate: bool = False, only_integration: bool = False) -> None:
+def precision(repeat: int) -> None:
+    """Work-precision of the compiled loops, and the error norm's choice (figure 6)."""
+    import math
+
+    from pinneck.options import output_times
+
+    sc = load_scenario(NBDL)
+    system = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity)
+    module, n = core._load()[0], system.n
+    compiled = core.build(system)
+    t_eval = output_times(sc.options.t_end, sc.options.dt_out)
+    y0 = np.zeros(2 * n)
+
+    def head_rot(y: np.ndarray) -> np.ndarray:
+        return core.channels(system, t_eval[: y.shape[1]], y)["head.rot.y"]
+
+    def run(loop: str, rtol: float, atol: np.ndarray) -> tuple[float, object, np.ndarray]:
+        best = np.inf
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            if loop == "scipy":
+                it = module.ScipyBdf(compiled, 0.0, y0, sc.options.t_end, rtol, float(atol[0]),
+                                     math.inf, t_eval)
+            else:
+                it = module.Integrator(compiled, 0.0, y0, sc.options.t_end, rtol, atol,
+                                       math.inf, t_eval)
+            it.advance(math.inf)
+            best = min(best, time.perf_counter() - t0)
+        return best, it, it.solution()[1]
+
+    ref = head_rot(run("cvode", 1e-10, np.full(2 * n, 1e-12))[2])
+    rows = []
+    for rtol in (1e-3, 1e-4, 1e-5, 1e-6):
+        for loop in ("scipy", "cvode"):
+            wall, it, y = run(loop, rtol, np.full(2 * n, rtol * 1e-2))
+            rows.append((rtol, loop, f"{wall * 1e3:.1f}", it.nfev, it.njev, it.nlu,
+                         f"{np.max(np.abs(head_rot(y) - ref)):.2e}"))
+    print(f"\n6. Work-precision of the compiled loops (integration only, atol = rtol / 100; "
+          f"load {os.getloadavg()[0]:.1f})")
+    print(table(rows, ("rtol", "loop", "wall [ms]", "RHS", "Jacobians", "LU",
+                       "head rot err [rad]")))
+    translation = np.tile(system._limits > 0.5, 2)
+    velocity = np.arange(2 * n) >= n
+    norms = {"one atol 1e-6 (CVODE's norm, as BDF/CVODE)": np.full(2 * n, 1e-6),
+             "one atol 1e-5": np.full(2 * n, 1e-5),
+             "rates' atol x10": np.where(velocity, 1e-5, 1e-6),
+             "rates' atol x100": np.where(velocity, 1e-4, 1e-6),
+             "translations' atol / 10": np.where(translation, 1e-7, 1e-6),
+             "angles' atol x10": np.where(translation, 1e-6, 1e-5)}
+    rows = []
+    for label, atol in norms.items():
+        wall, it, y = run("cvode", 1e-4, atol)
+        rows.append((label, f"{wall * 1e3:.1f}", it.nfev,
+                     f"{np.max(np.abs(head_rot(y) - ref)):.2e}"))
+    print("   error norms of CORE at rtol 1e-4 (WRMS with weights 1 / (rtol |y_i| + atol_i))")
+    print(table(rows, ("absolute tolerances", "wall [ms]", "RHS", "head rot err [rad]")))
+    wall, it, _ = run("cvode", 1e-4, np.full(2 * n, 1e-6))
+    rhs_us = min(compiled.timings(0.1, y0, 2000)[0] for _ in range(5))
+    newton = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(200):
+            compiled.newton_solve(0.1, y0, 1e-4, y0)
+        newton.append((time.perf_counter() - t0) / 200)
+    print(f"   CORE at rtol 1e-4, atol 1e-6: {wall * 1e3:.1f} ms, {it.steps} steps, {it.nfev} "
+          f"RHS ({rhs_us:.1f} us each: {it.nfev * rhs_us / 1e3:.1f} ms), "
+          f"{it.newton_iterations} Newton iterations, {it.error_test_failures} error-test and "
+          f"{it.convergence_failures} convergence failures, {it.njev} Jacobians "
+          f"({min(newton) * 1e6:.0f} us each with a factorization and a solve), {it.nlu} LU")
+
+
+def main(quick: bool = False, calibrate: bool = False, only_integration: bool = False,
+         work_precision: bool = False) -> None:
     if not core.available():
         sys.exit(f"the compiled core is not available: {core.why_unavailable()}")
     print(f"load: {os.getloadavg()[0]:.1f} (2 cores; other jobs share the machine)\n")
     integration(3 if quick else 5)
+    if work_precision:
+        precision(3 if quick else 5)
     if only_integration:
         return
     rhs_cost()
@@ -221,6 +297,7 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--calibrate", action="store_true", help="also time the default fit")
-    ap.add_argument("--integration", action="store_true", help="only figure 1")
+    ap.add_argument("--integration", action="store_true", help="only figure 1 (and 6)")
+    ap.add_argument("--precision", action="store_true", help="also figure 6")
     a = ap.parse_args()
-    main(a.quick, a.calibrate, a.integration)
+    main(a.quick, a.calibrate, a.integration, a.precision)
