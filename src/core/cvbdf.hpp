@@ -179,11 +179,13 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
     return true;
   }
 
-  void predict() {  // cvPredict (t_bound acts as CVODE's tstop)
+  // cvPredict. t_bound acts as CVODE's tstop: a step that ends within rounding of it
+  // (100 eps (|t| + h), CVODE's troundoff) ends on it, so that no step shorter than the
+  // spacing of numbers is left to take.
+  void predict() {
     t += h_;
-    if (t > t_bound_ || std::abs(t - t_bound_) <= 4 * std::numeric_limits<double>::epsilon() *
-                                                      std::abs(t_bound_))
-      t = t_bound_;
+    const double eps = std::numeric_limits<double>::epsilon();
+    if (t > t_bound_ || t_bound_ - t <= 100 * eps * (std::abs(t) + h_)) t = t_bound_;
     for (int k = 1; k <= q_; ++k)
       for (int j = q_; j >= k; --j) zn_.col(j - 1) += zn_.col(j);
   }
