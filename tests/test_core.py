@@ -23,7 +23,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import pinneck
-from pinneck import core
+from pinneck import core, cvode
 from pinneck.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile
 from pinneck.posture import head_level_posture
 from pinneck.scenario import load_scenario
@@ -358,8 +358,6 @@ def test_default_scenario_within_issue_14s_budget() -> None:
     3 883), fewer than scipy's BDF loop (the core's loop before), and its head rotation is
     within 1e-4 rad of a tight reference (CORE at rtol 1e-10: within 1.5e-9 rad of scipy's
     BDF at rtol 1e-9 on the Python twin, benchmarks/bench_core.py)."""
-    from pinneck import cvode
-
     sc = load_scenario("examples/nbdl_15g_frontal.toml")
 
     def run(method: str, rtol: float, atol: float) -> pinneck.Result:
@@ -404,3 +402,34 @@ def test_divergence_matches_the_python_path() -> None:
     assert mine.joint == theirs.joint and mine.joint in str(mine)
     assert "diverged at t = " in str(mine) and "diverged at t = " in str(theirs)
     assert abs(mine.time - theirs.time) < 1e-4, (mine.time, theirs.time)
+
+
+@needs_core
+@pytest.mark.skipif(not cvode.available(),
+                    reason="scikit-sundae not installed")
+def test_core_loop_takes_sundials_cvodes_steps() -> None:
+    """The core's loop is CVODE's algorithm: on the head-neck chain with linear springs (the
+    MuJoCo benchmark's problem, benchmarks/bench_mujoco.py; 54 DOF, a 15 g half-sine sled
+    pulse) SUNDIALS CVODE itself (scikit-sundae, on the Python twin) and CORE take the same
+    steps: the same Jacobian counts, RHS counts within 1 % (measured: equal at rtol 3e-5,
+    1e-5 and 1e-6, 381 against 383 at 1e-4), head rotations within 1e-7 rad of each other
+    (measured 6e-12 to 7e-9 rad, peak 3.1 rad): what is left is rounding, the two right-hand
+    sides being equal to 1e-12 only."""
+    import tomllib
+
+    data = tomllib.loads(Path(pinneck.load_tissue("placeholder").source).read_text())
+    for table in [*data.get("defaults", {}).values(),
+                  *(c for j in data.get("joints", {}).values() for c in j.values())]:
+        table.update(k1=0.0, c1=0.0, xmin=-1e3, xmax=1e3)
+    tissue = pinneck.tissue.tissue_from_dict(data, source="placeholder, linearised")
+    neck = pinneck.load_model("head_neck")
+    motion = TorsoMotion((HalfSine(-150.0, 0.12), ZeroProfile(), ZeroProfile()))
+    for rtol in (1e-4, 1e-5):
+        runs = {m: pinneck.simulate(neck, tissue, motion, options=IntegrationOptions(
+            t_end=0.3, rtol=rtol, atol=rtol * 1e-2, method=m, dt_out=1e-3, dt_high_rate=0.0))
+            for m in ("CVODE", "CORE")}
+        a, b = (runs[m].meta["integration"] for m in ("CORE", "CVODE"))
+        assert a["engine"] == "compiled" and a["njev"] == b["njev"], (a["njev"], b["njev"])
+        assert abs(a["nfev"] - b["nfev"]) <= 0.01 * b["nfev"], (a["nfev"], b["nfev"])
+        diff = np.max(np.abs(runs["CORE"]["head.rot.y"] - runs["CVODE"]["head.rot.y"]))
+        assert diff < 1e-7, (rtol, diff)
