@@ -3,9 +3,12 @@
 Independent checks: the C++ right-hand side and Jacobian must equal the Python ones
 (:class:`pinneck.simulate.NeckSystem`, a different code: composite-joint ABA in Python, the
 two-pass prescribed-torso ABA and the stop law written again in C++) to 1e-12; the Newton
-solve in its second-order form must equal a dense solve of (I - cJ) x = b; the C++ BDF loop
-must take the same steps as scipy's BDF given the same right-hand side; a whole run must
-agree with scipy's BDF on the Python twin within the tolerances. The dispatch must fall back
+solve in its second-order form must equal a dense solve of (I - cJ) x = b; the C++ port of
+scipy's BDF (the baseline loop) must take scipy's steps given the same right-hand side, and
+the core's loop (CVODE's algorithm) SUNDIALS CVODE's; a whole run must agree with scipy's
+BDF on the Python twin within the tolerances, and the default scenario stay within issue
+14's budget (RHS count, head rotation error). The loop on closed-form problems:
+tests/test_integrator.py. The dispatch must fall back
 to Python, with a notice, for a feature the core does not have. Where the extension is not
 built these tests are skipped, unless PINNECK_REQUIRE_CORE=1 (as in .ci/run).
 """
