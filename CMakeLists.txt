@@ -79,7 +79,8 @@ find_package(nanobind CONFIG REQUIRED)
 
 # The pinocchio_default library already holds the double-precision algorithms
 # (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION), so the core's files do not instantiate them.
-# The integrators (cvbdf.hpp, bdf.hpp, driver.hpp) are header-only, compiled in bindings.cpp.
+# The integrators (cvbdf.hpp with cvode_parts.hpp, bdf.hpp, driver.hpp; linear_ode.hpp for
+# their tests) are header-only, compiled in bindings.cpp.
 # No -march=native: Eigen's alignment must match the wheel's library.
 nanobind_add_module(_core NB_STATIC src/core/bindings.cpp src/core/neck_core.cpp
                     src/core/jacobian.cpp src/core/channels.cpp src/core/motion.cpp)

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "driver.hpp"
+#include "cvode_parts.hpp"
 
 namespace pinneck {
 
@@ -44,7 +45,7 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   using Base::nlu;
   using Base::status;
   using Base::t;
-  static constexpr int kMaxOrder = 5;
+  static constexpr int kMaxOrder = cvode::kMaxOrder;
   // CVODE's constants (cvode.c): step-size heuristics ...
   static constexpr double kThresh = 1.5, kEtaMax1 = 1e4, kEtaMax2 = 10.0, kEtaMax3 = 10.0;
   static constexpr double kEtaMaxFail = 0.2, kEtaMin = 0.1, kEtaConvFail = 0.25;
@@ -56,7 +57,7 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   static constexpr int kStepsBetweenSetups = 20, kStepsBetweenJacobians = 51;
   // ... and the corrector (cvode_nls.c, sunnonlinsol_newton.c)
   static constexpr int kMaxCorrections = 3;
-  static constexpr double kNlsCoef = 0.1, kRateDown = 0.3, kDivergence = 2.0;
+  static constexpr double kRateDown = 0.3, kDivergence = 2.0;  // (nlscoef: cvode_parts)
 
   long error_test_failures = 0, convergence_failures = 0, newton_iterations = 0;
 
@@ -121,60 +122,14 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   }
 
   // The interpolant of the last step at tq (CVodeGetDky, k = 0).
-  Vec dense(double tq) const {
-    const double s = (tq - t) / h_;
-    Vec y = zn_.col(q_);
-    for (int j = q_ - 1; j >= 0; --j) y = zn_.col(j) + s * y;
-    return y;
-  }
+  Vec dense(double tq) const { return cvode::interpolate(zn_, q_, (tq - t) / h_); }
 
-  // cvHin: h0 with WRMS(h0^2 y'' / 2) = 1, y'' by a difference quotient, within bounds.
+  // CVODE's initial step (cvode_parts.hpp), within max_step.
   bool initial_step() {
-    const double eps = std::numeric_limits<double>::epsilon();
-    const double tdist = t_bound_ - t;
-    const double tround = eps * std::max(std::abs(t), std::abs(t_bound_));
-    if (tdist < 2 * tround) return fail("the end time is too close to the start");
-    const double hlb = 100.0 * tround;
-    Vec denom = 0.1 * zn_.col(0).array().abs() + ewt_.array().inverse();
-    const double hub_inv = (zn_.col(1).array().abs() / denom.array()).maxCoeff();
-    double hub = 0.1 * tdist;
-    if (hub * hub_inv > 1.0) hub = 1.0 / hub_inv;
-    double hg = std::sqrt(hlb * hub), hnew = hg;
-    if (hub < hlb) {
-      h_ = hg;
-      return true;
-    }
-    double hs = hg;
-    for (int count1 = 1; count1 <= 4; ++count1) {
-      bool ok = false;
-      double yddnrm = 0.0;
-      for (int count2 = 1; count2 <= 4; ++count2) {
-        y_ = zn_.col(0) + hg * zn_.col(1);
-        rhs(t + hg, y_, tmp_);
-        if (tmp_.allFinite()) {
-          yddnrm = wrms((tmp_ - zn_.col(1)) / hg);
-          ok = true;
-          break;
-        }
-        hg *= 0.2;
-      }
-      if (!ok) {
-        if (count1 <= 2) return fail("the right-hand side is not finite near the start");
-        hnew = hs;
-        break;
-      }
-      hs = hg;
-      hnew = (yddnrm * hub * hub > 2.0) ? std::sqrt(2.0 / yddnrm) : std::sqrt(hg * hub);
-      if (count1 == 4) break;
-      const double hrat = hnew / hg;
-      if (hrat > 0.5 && hrat < 2.0) break;
-      if (count1 > 1 && hrat > 2.0) {
-        hnew = hg;
-        break;
-      }
-      hg = hnew;
-    }
-    h_ = std::min(std::max(0.5 * hnew, hlb), hub);
+    const char* why = nullptr;
+    auto f = [this](double tt, const Vec& y, Vec& out) { rhs(tt, y, out); };
+    if (!cvode::initial_step(f, t, t_bound_, zn_.col(0), zn_.col(1), ewt_, h_, why))
+      return fail(why);
     if (h_ * hmax_inv_ > 1.0) h_ = 1.0 / hmax_inv_;
     return true;
   }
@@ -186,63 +141,24 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
     t += h_;
     const double eps = std::numeric_limits<double>::epsilon();
     if (t > t_bound_ || t_bound_ - t <= 100 * eps * (std::abs(t) + h_)) t = t_bound_;
-    for (int k = 1; k <= q_; ++k)
-      for (int j = q_; j >= k; --j) zn_.col(j - 1) += zn_.col(j);
+    cvode::predict(zn_, q_);
   }
 
   void restore(double saved_t) {  // cvRestore
     t = saved_t;
-    for (int k = 1; k <= q_; ++k)
-      for (int j = q_; j >= k; --j) zn_.col(j - 1) -= zn_.col(j);
+    cvode::restore(zn_, q_);
   }
 
   void rescale() {  // cvRescale
-    double factor = eta_;
-    for (int j = 1; j <= q_; ++j) {
-      zn_.col(j) *= factor;
-      factor *= eta_;
-    }
+    cvode::rescale(zn_, q_, eta_);
     h_ = hscale_ * eta_;
     hscale_ = h_;
   }
 
-  // cvSetBDF and cvSetTqBDF: the coefficients l of the corrector polynomial and the test
-  // quantities tq (1, 2, 3: error constants at q - 1, q, q + 1; 4: the corrector's
-  // convergence bound; 5: for the order q + 2 derivative estimate).
+  // The corrector's coefficients and test quantities for this step (cvode::set_bdf),
+  // and gamma = h / l1 against the factorization's.
   void set_coefficients() {
-    for (int i = 0; i <= kMaxOrder; ++i) l_[i] = 0.0;
-    l_[0] = l_[1] = 1.0;
-    double xi_inv = 1.0, xistar_inv = 1.0, alpha0 = -1.0, alpha0_hat = -1.0, hsum = h_;
-    if (q_ > 1) {
-      for (int j = 2; j < q_; ++j) {
-        hsum += tau_[j - 1];
-        xi_inv = h_ / hsum;
-        alpha0 -= 1.0 / j;
-        for (int i = j; i >= 1; --i) l_[i] += l_[i - 1] * xi_inv;
-      }
-      alpha0 -= 1.0 / q_;
-      xistar_inv = -l_[1] - alpha0;
-      hsum += tau_[q_ - 1];
-      xi_inv = h_ / hsum;
-      alpha0_hat = -l_[1] - xi_inv;
-      for (int i = q_; i >= 1; --i) l_[i] += l_[i - 1] * xistar_inv;
-    }
-    const double a1 = 1.0 - alpha0_hat + alpha0, a2 = 1.0 + q_ * a1;
-    tq_[2] = std::abs(a1 / (alpha0 * a2));
-    tq_[5] = std::abs(a2 * xistar_inv / (l_[q_] * xi_inv));
-    if (qwait_ == 1) {
-      if (q_ > 1) {
-        const double c = xistar_inv / l_[q_], a3 = alpha0 + 1.0 / q_, a4 = alpha0_hat + xi_inv;
-        tq_[1] = std::abs(c * (1.0 - a4 + a3) / a3);
-      } else {
-        tq_[1] = 1.0;
-      }
-      hsum += tau_[q_];
-      xi_inv = h_ / hsum;
-      const double a5 = alpha0 - 1.0 / (q_ + 1), a6 = alpha0_hat - xi_inv;
-      tq_[3] = std::abs((1.0 - a6 + a5) / a2 / (xi_inv * (q_ + 2) * a5));
-    }
-    tq_[4] = kNlsCoef / tq_[2];
+    cvode::set_bdf(q_, qwait_, h_, tau_, l_, tq_);
     rl1_ = 1.0 / l_[1];
     gamma_ = h_ * rl1_;
     if (nst_ == 0) gammap_ = gamma_;
@@ -320,32 +236,12 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
     }
   }
 
-  void adjust_order(int dq) {  // cvAdjustOrder for BDF: cvIncreaseBDF, cvDecreaseBDF
+  void adjust_order(int dq) {  // cvAdjustOrder for BDF
     if (q_ == 2 && dq != 1) return;
-    for (int i = 0; i <= kMaxOrder; ++i) l_[i] = 0.0;
-    l_[2] = 1.0;
     if (dq == 1) {
-      double alpha1 = 1.0, prod = 1.0, xiold = 1.0, alpha0 = -1.0, hsum = hscale_;
-      for (int j = 1; j < q_; ++j) {
-        hsum += tau_[j + 1];
-        const double xi = hsum / hscale_;
-        prod *= xi;
-        alpha0 -= 1.0 / (j + 1);
-        alpha1 += 1.0 / xi;
-        for (int i = j + 2; i >= 2; --i) l_[i] = l_[i] * xiold + l_[i - 1];
-        xiold = xi;
-      }
-      const double a1 = (-alpha0 - alpha1) / prod;
-      zn_.col(q_ + 1) = a1 * zn_.col(kMaxOrder);
-      for (int j = 2; j <= q_; ++j) zn_.col(j) += l_[j] * zn_.col(q_ + 1);
+      cvode::increase_order(zn_, q_, hscale_, tau_, l_);
     } else {
-      double hsum = 0.0;
-      for (int j = 1; j <= q_ - 2; ++j) {
-        hsum += tau_[j];
-        const double xi = hsum / hscale_;
-        for (int i = j + 2; i >= 2; --i) l_[i] = l_[i] * xi + l_[i - 1];
-      }
-      for (int j = 2; j < q_; ++j) zn_.col(j) -= l_[j] * zn_.col(q_);
+      cvode::decrease_order(zn_, q_, hscale_, tau_, l_);
     }
   }
 
