@@ -64,6 +64,13 @@ def check_schema(data: Any, source: str | Path, what: str) -> int:
     return version
 
 
+def _mapping(value: Any, source: str | Path, key: str) -> Mapping[str, Any]:
+    """``value`` if it is a JSON object, else an :class:`InputError` naming ``key``."""
+    if not isinstance(value, Mapping):
+        raise InputError(source, key, value, "a JSON object")
+    return value
+
+
 def _frozen_fields(obj: Any) -> None:
     """Freeze the mapping and list fields of a frozen dataclass instance in place."""
     for f in dataclasses.fields(obj):
@@ -185,6 +192,10 @@ class Criterion:
         sample_rate_hz: Sample rate of its channels [Hz].
         validation: ``"computed only"``: not validated for the pinneck model.
         citation: Where the criterion is defined.
+        domain: The pulse directions the criterion was defined for
+            (:data:`pinneck.injury.domains.DOMAINS`).
+        in_domain: Whether the run's pulse lies inside that domain (``None``: not checked). A
+            value outside its domain is not compared with the threshold.
         details: Everything else (channels, threshold source, modes, intercepts...).
     """
 
@@ -199,6 +210,8 @@ class Criterion:
     sample_rate_hz: float | None = None
     validation: str = "computed only"
     citation: str = ""
+    domain: tuple[str, ...] | None = None
+    in_domain: bool | None = None
     details: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
 
     def __post_init__(self) -> None:
@@ -210,6 +223,12 @@ class Criterion:
     def computed(self) -> bool:
         """Whether the criterion has a value."""
         return self.status == "computed"
+
+    @property
+    def exceeds(self) -> bool:
+        """Whether the value reaches the threshold of a criterion inside its domain."""
+        return (self.value is not None and bool(self.threshold) and self.in_domain is not False
+                and abs(self.value) >= abs(self.threshold or 0.0))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready entry: the fields (unset ones left out) and the details, flat."""
@@ -241,6 +260,8 @@ class InjuryReport:
         criteria: Criterion name -> :class:`Criterion`, in report order.
         joint_load_margins: One row a tolerance (joint, component, direction, peak, margin...).
         warnings: What the caller should be told (skipped filters, unread files).
+        pulse: The run's pulse direction (``direction``, ``delta_v_m_s``, ``source``;
+            :class:`pinneck.injury.domains.Pulse`), empty when not recorded.
         pinneck_version: Version that computed it.
         schema: Schema of the file it was read from.
     """
@@ -254,11 +275,13 @@ class InjuryReport:
     criteria: Mapping[str, Criterion]
     joint_load_margins: tuple[Mapping[str, Any], ...] = ()
     warnings: tuple[str, ...] = ()
+    pulse: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
     pinneck_version: str = __version__
     schema: int = SCHEMA
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "criteria", MappingProxyType(dict(self.criteria)))
+        object.__setattr__(self, "pulse", freeze(self.pulse))
         object.__setattr__(self, "joint_load_margins", freeze(list(self.joint_load_margins)))
         object.__setattr__(self, "warnings", tuple(self.warnings))
 
@@ -267,7 +290,7 @@ class InjuryReport:
         out = {"schema": SCHEMA, "pinneck_version": self.pinneck_version, "run": self.run,
                "sample_rate_hz": self.sample_rate_hz, "duration_s": self.duration_s,
                "size": self.size, "filtering": self.filtering,
-               "tolerances_file": self.tolerances_file,
+               "tolerances_file": self.tolerances_file, "pulse": self.pulse,
                "criteria": {k: c.to_dict() for k, c in self.criteria.items()},
                "joint_load_margins": self.joint_load_margins, "warnings": self.warnings}
         return jsonable(out)
@@ -289,6 +312,7 @@ class InjuryReport:
                           for k, v in criteria.items()},
                 joint_load_margins=tuple(data.get("joint_load_margins", ())),
                 warnings=tuple(str(w) for w in data.get("warnings", ())),
+                pulse=_mapping(data.get("pulse", {}), source, "pulse"),
                 pinneck_version=str(data.get("pinneck_version", "unknown")), schema=version)
         except KeyError as exc:
             raise InputError(source, str(exc.args[0]), "missing",

@@ -23,6 +23,11 @@ and the margin (peak / tolerance) of each joint load named in the tolerance tabl
 whose channels are missing is reported as "not computed". None of the criteria is validated
 for the pinneck model: all are reported as "computed only".
 
+Domains: each criterion is defined for some crash-pulse directions (NIC and Nkm: low-speed
+rear impacts; Nij: frontal; HIC, BrIC and the load margins: any). The pulse's direction is
+read from the T1 acceleration (--pulse to state it); a criterion outside its domain keeps its
+value but is reported as "outside its domain", not compared with its threshold.
+
 Filters (SAE J211/1): head acceleration CFC 1000, neck forces and moments CFC 600, angular
 velocity and NIC kinematics CFC 60. Head acceleration and joint loads are read from
 DIR/channels_high_rate.csv when the run wrote it (pinneck run does, at 10 kHz). A class is
@@ -37,6 +42,7 @@ HELP = "compute injury criteria (HIC, Nij, Nkm, NIC, BrIC, load margins) of a re
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register the ``injury`` sub-command on an ``argparse`` sub-parsers object."""
+    from pinneck.injury.domains import DIRECTIONS
     from pinneck.injury.neck import NIJ_INTERCEPTS
     from pinneck.injury.report import REPORT_FILE
 
@@ -57,6 +63,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--size", choices=tuple(NIJ_INTERCEPTS), default="50th_male",
                    help="occupant size for the Nij intercepts and the HIC15 limit "
                    "(default: %(default)s)")
+    p.add_argument("--pulse", choices=("auto", *DIRECTIONS, "none"), default="auto",
+                   help="the crash pulse's direction, against which each criterion's domain "
+                   "is checked (NIC and Nkm: rear impacts; Nij: frontal): auto reads it from "
+                   "the T1 acceleration; none checks nothing (default: %(default)s)")
     p.add_argument("--json", metavar="PATH", type=Path, default=None,
                    help=f"where to write the JSON report (default: DIR/{REPORT_FILE})")
     p.set_defaults(func=_run)
@@ -73,7 +83,7 @@ def _run(args: argparse.Namespace) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the report carries its warnings; printed below
         report = evaluate(result, apply_filter=not args.no_filter, tolerances=args.tolerances,
-                          size=args.size)
+                          size=args.size, pulse=args.pulse)
     target = write_injury(report, args.json or args.dir / REPORT_FILE)
     print(format_report(report))
     print(f"\nwrote {target}")
@@ -84,8 +94,11 @@ def _run(args: argparse.Namespace) -> int:
 
 def format_report(report: InjuryReport) -> str:
     """Format a report as a plain-text table (its ``warnings`` are not included)."""
+    from pinneck.injury.domains import pulse_text, status_text
+
     lines = [f"injury criteria of {report.run} (sample rate {report.sample_rate_hz:g} Hz, "
-             f"{1e3 * report.duration_s:.1f} ms, size {report.size})", ""]
+             f"{1e3 * report.duration_s:.1f} ms, size {report.size})", pulse_text(report.pulse),
+             ""]
     rows: list[tuple[str, ...]]  # both tables below: their rows differ in length
     rows = [("criterion", "value", "at [ms]", "threshold", "filter", "status")]
     for name, c in report.criteria.items():
@@ -98,7 +111,7 @@ def format_report(report: InjuryReport) -> str:
               else f"{1e3 * (c.time_s or 0.0):.1f}")
         value = _num(c.value) + (f" {c.mode}" if c.mode else "")
         rows.append((name, value, at, threshold, f"{c.filter} at {c.sample_rate_hz:g} Hz",
-                     c.validation))
+                     status_text(c)))
     lines += _table(rows)
     lines += ["", f"joint-load margins (peak / tolerance; {report.tolerances_file})"]
     rows = [("joint", "load", "direction", "peak", "at [ms]", "tolerance", "margin")]

@@ -14,6 +14,7 @@ is skipped, with a :class:`~pinneck.signals.SignalWarning`, when the sample rate
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ from numpy.typing import NDArray
 from pinneck.exceptions import InputError
 from pinneck.injury.bric import bric
 from pinneck.injury.channels import Channels
+from pinneck.injury.domains import DOMAINS, Pulse, applicability, given_pulse, pulse_direction
 from pinneck.injury.hic import hic
 from pinneck.injury.neck import (
     NIC_THRESHOLD,
@@ -59,8 +61,14 @@ def evaluate(
     apply_filter: bool = True,
     tolerances: ToleranceTable | str | Path | None = None,
     size: str = "50th_male",
+    pulse: str = "auto",
 ) -> InjuryReport:
     """Compute every injury criterion of a run.
+
+    Each criterion is also checked against its domain (:mod:`pinneck.injury.domains`): the
+    pulse directions its tolerance was defined for. A criterion outside its domain (NIC or
+    Nkm, rear-impact criteria, in a frontal pulse) keeps its value, with ``in_domain =
+    False``: its threshold does not apply.
 
     Args:
         result: The run (in memory, or read by :func:`pinneck.results.load_result`).
@@ -68,21 +76,26 @@ def evaluate(
         tolerances: Joint-load tolerance table, or a TOML file, or ``None`` for the bundled
             default.
         size: Occupant size for the Nij intercepts and HIC15 limit (:data:`NIJ_INTERCEPTS`).
+        pulse: The pulse direction: ``"auto"`` (read from the T1 acceleration,
+            :func:`~pinneck.injury.domains.pulse_direction`), one of
+            :data:`~pinneck.injury.domains.DIRECTIONS`, or ``"none"`` (no domain check).
 
     Returns:
         The report. A criterion whose channels are missing has ``status = "not computed:
         missing channel <name>"``; its ``warnings`` say which filters were skipped.
 
     Raises:
-        InputError: On a bad tolerance table or size.
+        InputError: On a bad tolerance table, size or pulse.
     """
     if size not in NIJ_INTERCEPTS:
         raise InputError("size", None, size, f"one of {', '.join(NIJ_INTERCEPTS)}")
     table = tolerances if isinstance(tolerances, ToleranceTable) else load_tolerances(tolerances)
     run = Channels(result, apply_filter)
+    found = _pulse(result) if pulse == "auto" else given_pulse(pulse)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        criteria = {name: _criterion(run, spec) for name, spec in _specs(size).items()}
+        criteria = {name: _in_domain(name, _criterion(run, spec), found)
+                    for name, spec in _specs(size).items()}
         margins = _margins(run, table)
     messages = list(dict.fromkeys(str(w.message) for w in caught))
     for message in messages:
@@ -91,7 +104,8 @@ def evaluate(
         run=str(result.directory) if result.directory is not None else result.label,
         sample_rate_hz=run.rate, duration_s=float(run.time[-1] - run.time[0]), size=size,
         filtering="enabled" if apply_filter else "disabled", tolerances_file=table.source,
-        criteria=criteria, joint_load_margins=tuple(margins), warnings=tuple(messages))
+        criteria=criteria, joint_load_margins=tuple(margins), warnings=tuple(messages),
+        pulse=vars(found))
 
 
 def evaluate_results_dir(results_dir: str | Path, **options: Any) -> InjuryReport:
@@ -144,6 +158,27 @@ def _specs(size: str) -> dict[str, dict[str, Any]]:
                      "angular velocities", compute=_bric,
                      citation="Takhounts et al. (2013), Stapp Car Crash J 57:243-266"),
     }
+
+
+def _pulse(result: Result) -> Pulse:
+    """The pulse direction from the T1 (else the torso origin's) acceleration."""
+    for point in ("t1", "torso"):
+        names = [f"{point}.acc.{a}" for a in "xyz"]
+        if all(n in result.channels for n in names):
+            return pulse_direction(result.time_s, *(result[n] for n in names),
+                                   source=f"{point}.acc (largest velocity change)")
+    return Pulse("none", None, "no t1.acc or torso.acc channels")
+
+
+def _in_domain(name: str, criterion: Criterion, pulse: Pulse) -> Criterion:
+    """``criterion`` with its domain and whether the pulse lies inside it."""
+    inside, note = applicability(name, pulse)
+    domain = DOMAINS.get(name)
+    details = {**criterion.details, "domain_note": note}
+    if domain is not None:
+        details["domain_source"] = domain.source
+    return dataclasses.replace(criterion, domain=domain.pulses if domain else None,
+                               in_domain=inside, details=details)
 
 
 def _criterion(run: Channels, spec: dict[str, Any]) -> Criterion:

@@ -22,6 +22,7 @@ from pinneck._version import __version__
 from pinneck.exceptions import InputError, ModelError, NotFoundError
 from pinneck.fileio import atomic_write_text
 from pinneck.injury import evaluate
+from pinneck.injury.domains import pulse_text, status_text
 from pinneck.records import InjuryReport
 from pinneck.results import CHANNELS_FILE, INJURY_FILE, META_FILE, Result, read_injury
 from pinneck.viz.plots import FIGURES, make_plots
@@ -35,7 +36,7 @@ h1 { font-size: 22px; } h2 { font-size: 18px; margin-top: 28px; border-bottom: 1
 table { border-collapse: collapse; margin: 8px 0; } td, th { border: 1px solid #ddd;
   padding: 3px 8px; text-align: left; vertical-align: top; } th { background: #f3f3f3; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
-tr.exceeds td { background: #fde2e2; } .note { color: #666; }
+tr.exceeds td { background: #fde2e2; } tr.outside td { color: #777; } .note { color: #666; }
 figure { margin: 14px 0; } figure img { max-width: 100%; border: 1px solid #eee; }
 iframe.replay { width: 100%; height: 560px; border: 1px solid #ccc; }
 .sync { display: flex; gap: 12px; align-items: flex-start; }
@@ -127,20 +128,19 @@ def injury_html(report: InjuryReport, source: str) -> str:
     head = ("criterion", "value", "unit", "at [ms]", "threshold", "value / threshold",
             "filter", "status")
     out = [f'<p class="note">{html.escape(source)}; size {html.escape(report.size)}; none of '
-           "the criteria is validated for the pinneck model.</p>", "<table>",
+           "the criteria is validated for the pinneck model.</p>",
+           f'<p class="note">{html.escape(pulse_text(report.pulse))}.</p>', "<table>",
            "<tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
     for name, c in report.criteria.items():
-        ratio, exceeds = "", False
-        if c.value is not None and c.threshold:
-            ratio = f"{c.value / c.threshold:.3g}"
-            exceeds = abs(c.value) >= abs(c.threshold)
+        ratio = f"{c.value / c.threshold:.3g}" if c.value is not None and c.threshold else ""
         at = (f"{1e3 * c.window_s[0]:.1f} to {1e3 * c.window_s[1]:.1f}" if c.window_s else
               "" if c.time_s is None else f"{1e3 * c.time_s:.1f}")
         value = _num(c.value) + (f" {c.mode}" if c.mode else "")
         cells = [name, value, c.unit, at, _num(c.threshold), ratio,
                  "" if c.filter is None else f"{c.filter} at {c.sample_rate_hz:g} Hz",
-                 c.status if not c.computed else c.validation]
-        css = ' class="exceeds"' if exceeds else ""
+                 c.status if not c.computed else status_text(c)]
+        css = (' class="exceeds"' if c.exceeds else ' class="outside"' if c.in_domain is False
+               else "")
         out.append(f"<tr{css}>" + "".join(
             f'<td class="num">{html.escape(v)}</td>' if i in (1, 3, 4, 5) else
             f"<td>{html.escape(v)}</td>" for i, v in enumerate(cells)) + "</tr>")
