@@ -20,11 +20,13 @@ import pytest
 
 from pinneck.commands import validate as validate_cmd
 from pinneck.exceptions import InputError
+from pinneck.records import SCHEMA
 from pinneck.results import Result
 from pinneck.scenario import load_scenario
 from pinneck.seed_tables import STANDARD_GRAVITY
 from pinneck.validation.case import bundled_cases, load_case
 from pinneck.validation.derived import base_load, model_signal
+from pinneck.validation.rating import CaseRating, read_case_rating
 from pinneck.validation.reference import RawCurve, reduce
 from pinneck.validation.run_case import rate_case
 
@@ -169,13 +171,31 @@ def test_validate_cli_writes_ratings_figures_and_page(tmp_path):
              str(CASES / "stemper2004_rear_1.8mps.toml")]
     assert _validate([*cases, "--out", str(tmp_path), "--quiet"]) == 0
     for name in ("nightingale2007_segments", "stemper2004_rear_1.8mps"):
-        rating = json.loads((tmp_path / name / "rating.json").read_text())
-        assert (tmp_path / name / rating["figure"]).is_file()
-        for row in rating["channels"].values():
+        assert json.loads((tmp_path / name / "rating.json").read_text())["schema"] == SCHEMA
+        rating = read_case_rating(tmp_path / name)  # the typed record
+        assert rating.case == name and (tmp_path / name / rating.figure).is_file()
+        for row in rating.channels.values():
             assert 0.0 <= row["overall"] <= 1.0
-    sub = json.loads((tmp_path / "stemper2004_rear_1.8mps" / "rating.json").read_text())
-    assert set(sub["channels"]["retraction"]) >= {"overall", "corridor", "phase", "magnitude",
-                                                   "slope", "inside_band"}
+    sub = read_case_rating(tmp_path / "stemper2004_rear_1.8mps")
+    assert set(sub.channels["retraction"]) >= {"overall", "corridor", "phase", "magnitude",
+                                                "slope", "inside_band"}
+    assert sub.kind == "time_history" and sub.wall_time_s is not None and sub.wall_time_s > 0
+    assert read_case_rating(tmp_path / "nightingale2007_segments").score.startswith("fraction")
+    # round trip; an older file (no schema) is read, a newer one or a broken one refused
+    path = tmp_path / "stemper2004_rear_1.8mps" / "rating.json"
+    data = json.loads(path.read_text())
+    assert CaseRating.from_dict(data).to_dict() == data
+    old = {k: v for k, v in data.items() if k != "schema"}
+    assert CaseRating.from_dict(old).schema == 1
+    with pytest.raises(InputError, match=r"rating.json.*schema.*3.*upgrade"):
+        CaseRating.from_dict({**data, "schema": SCHEMA + 1}, path)
+    with pytest.raises(InputError, match=r"rating.json.*groups.*missing.*pinneck validate"):
+        CaseRating.from_dict({k: v for k, v in data.items() if k != "groups"}, path)
+    with pytest.raises(InputError, match=r"channels.*an object of objects"):
+        CaseRating.from_dict({**data, "channels": [1, 2]}, path)
+    path.write_text("{ not json")
+    with pytest.raises(InputError, match=r"rating.json"):
+        read_case_rating(path)
     assert (tmp_path / "stemper2004_rear_1.8mps" / "run" / "channels.csv").is_file()
     page = (tmp_path / "index.html").read_text()
     assert "data:image/png;base64," in page and "retraction" in page and "OC-C2 ext" in page

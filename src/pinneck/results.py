@@ -237,7 +237,13 @@ def _read_csv(path: Path, what: str) -> Series:
     return Series(time, columns)
 
 
-def _read_json(path: Path, parse: Callable[[Any, str | Path], _R]) -> _R:
+def read_json(path: Path, parse: Callable[[Any, str | Path], _R]) -> _R:
+    """Read a JSON file of a results folder into its record: ``parse(data, path)``.
+
+    Raises:
+        InputError: The file is missing, not UTF-8 JSON (the line named), or ``parse``
+            refuses it.
+    """
     from pinneck.checks.results_folder import read_meta
 
     return parse(read_meta(path), path)  # UTF-8 JSON (the line named), then the record
@@ -260,7 +266,7 @@ def load_result(directory: str | Path) -> Result:
         raise NotFoundError(f"file in results folder {folder} (written by `pinneck run`)",
                             CHANNELS_FILE, [p.name for p in folder.iterdir()])
     meta_path = folder / META_FILE
-    meta = _read_json(meta_path, RunMeta.from_dict) if meta_path.is_file() else None
+    meta = read_json(meta_path, RunMeta.from_dict) if meta_path.is_file() else None
     main = _read_csv(csv, "channels")
     fine_path = folder / HIGH_RATE_FILE
     fine = _read_csv(fine_path, "high-rate channels") if fine_path.is_file() else None
@@ -283,7 +289,7 @@ def read_injury(path: str | Path) -> InjuryReport:
     from pinneck.records import InjuryReport
 
     p = Path(path)
-    return _read_json(p / INJURY_FILE if p.is_dir() else p, InjuryReport.from_dict)
+    return read_json(p / INJURY_FILE if p.is_dir() else p, InjuryReport.from_dict)
 
 
 def write_rating(report: RatingReport, directory: str | Path) -> Path:
@@ -297,9 +303,9 @@ def read_rating(directory: str | Path) -> RatingReport:
     Raises:
         InputError: The file is not a rating, or of a newer schema.
     """
-    return _read_json(Path(directory) / RATING_FILE, RatingReport.from_dict)
+    return read_json(Path(directory) / RATING_FILE, RatingReport.from_dict)
 
 
 __all__ = ["CHANNELS_FILE", "HIGH_RATE_FILE", "INJURY_FILE", "META_FILE", "RATING_FILE",
-           "Result", "Series", "check_schema", "load_result", "read_injury", "read_rating",
-           "save_result", "write_injury", "write_json", "write_rating"]
+           "Result", "Series", "check_schema", "load_result", "read_injury", "read_json",
+           "read_rating", "save_result", "write_injury", "write_json", "write_rating"]

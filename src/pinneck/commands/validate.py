@@ -6,7 +6,10 @@ import argparse
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from pinneck.validation.rating import CaseRating
 
 #: One-line help of the sub-command (``pinneck --help`` lists it without importing
 #: the sub-command's dependencies).
@@ -42,15 +45,16 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _one(args: tuple[str, str]) -> dict[str, Any]:
+    """Run one case; its rating as a dict (a record's read-only mappings do not pickle)."""
     from pinneck.validation.run_case import run_case
 
     case, out = args
-    return run_case(case, out)
+    return run_case(case, out).to_dict()
 
 
-def _print(rep: dict[str, Any]) -> None:
-    print(f"{rep['case']} ({rep['wall_time_s']:.1f} s)")
-    for label, row in rep["channels"].items():
+def _print(rep: CaseRating) -> None:
+    print(f"{rep.case} ({rep.wall_time_s or 0.0:.1f} s)")
+    for label, row in rep.channels.items():
         extra = (f" inside {row['inside_band']:.2f}" if "inside_band" in row else "")
         subs = (f" (Z {row['corridor']:.2f} P {row['phase']:.2f} M {row['magnitude']:.2f} "
                 f"S {row['slope']:.2f})" if "corridor" in row else "")
@@ -80,17 +84,19 @@ def _run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     bar = tqdm(total=len(jobs), desc="validate", unit="case", disable=args.quiet, leave=False)
+    from pinneck.validation.rating import CaseRating
+
     if args.jobs == 1 or len(jobs) == 1:
         reports = []
         for j in jobs:
-            reports.append(_one(j))
+            reports.append(CaseRating.from_dict(_one(j)))
             bar.update(1)
     else:
         with ProcessPoolExecutor(max_workers=min(args.jobs, len(jobs))) as pool:
             futures = [pool.submit(_one, j) for j in jobs]
             for _ in as_completed(futures):
                 bar.update(1)
-            reports = [f.result() for f in futures]
+            reports = [CaseRating.from_dict(f.result()) for f in futures]
     bar.close()
     wall = time.perf_counter() - start
     if not args.quiet:
@@ -105,10 +111,12 @@ def _run(args: argparse.Namespace) -> int:
         from pinneck.validation.catalogue import markdown, series_means, write_page
 
         means = series_means(reports, series, peaks)
-        summary = {"cases": {r["case"]: {"groups": r["groups"], "channels": {
-            k: v["overall"] for k, v in r["channels"].items()}} for r in reports},
+        from pinneck.fileio import jsonable
+
+        summary = {"cases": {r.case: {"groups": r.groups, "channels": {
+            k: v["overall"] for k, v in r.channels.items()}} for r in reports},
             "series": means}
-        text = json.dumps(summary, indent=2) + "\n"
+        text = json.dumps(jsonable(summary), indent=2) + "\n"
         atomic_write_text(args.out / "summary.json", text)
         if args.summary:
             atomic_write_text(args.summary, text)

@@ -20,9 +20,10 @@ import numpy as np
 
 from pinneck._version import __version__
 from pinneck.fileio import atomic_write_text
+from pinneck.validation.rating import CaseRating
 
 
-def series_means(reports: Sequence[dict[str, Any]], series: dict[str, str],
+def series_means(reports: Sequence[CaseRating], series: dict[str, str],
                  peak_channels: Mapping[str, Sequence[str]] | None = None
                  ) -> dict[str, dict[str, Any]]:
     """Per series: each channel's mean overall rating, its threshold, met or not.
@@ -35,17 +36,17 @@ def series_means(reports: Sequence[dict[str, Any]], series: dict[str, str],
     """
     out: dict[str, dict[str, Any]] = {}
     for rep in reports:
-        s = series.get(rep["case"])
+        s = series.get(rep.case)
         if not s:
             continue
-        for label, row in rep["channels"].items():
+        for label, row in rep.channels.items():
             entry = out.setdefault(s, {}).setdefault(label, {"ratings": [], "threshold": None,
                                                              "peaks_model": [],
                                                              "peaks_reference": []})
             entry["ratings"].append(row["overall"])
             entry["peaks_model"].append(row.get("peak_model"))
             entry["peaks_reference"].append(row.get("peak_reference"))
-            thr = rep["groups"].get(row["group"], {}).get("threshold")
+            thr = rep.groups.get(row["group"], {}).get("threshold")
             entry["threshold"] = thr
     for chans in out.values():
         for entry in chans.values():
@@ -89,21 +90,21 @@ def _fmt(v: Any) -> str:
     return html.escape(str(v))
 
 
-def write_page(out: Path, reports: Sequence[dict[str, Any]], series: dict[str, str],
+def write_page(out: Path, reports: Sequence[CaseRating], series: dict[str, str],
                *, wall_time_s: float, peak_channels: Mapping[str, Sequence[str]] | None = None
                ) -> Path:
     """Write ``out/index.html``: the catalogue's table, the series means and the figures."""
-    tissues = sorted({str(r.get("tissue")) for r in reports if r.get("tissue")})
+    tissues = sorted({str(r.tissue) for r in reports if r.tissue})
     head = ["case", "channel", "reference", "overall", "corridor", "phase", "magnitude",
             "slope", "inside band", "peak model", "peak reference", "group threshold", "met"]
     rows = []
     for rep in reports:
-        for label, r in rep["channels"].items():
-            g = rep["groups"].get(r["group"], {})
-            rows.append([rep["case"], label, r.get("reference_kind"), r.get("overall"),
+        for label, r in rep.channels.items():
+            g = rep.groups.get(r["group"], {})
+            rows.append([rep.case, label, r.get("reference_kind"), r.get("overall"),
                          r.get("corridor"), r.get("phase"), r.get("magnitude"), r.get("slope"),
                          r.get("inside_band"), r.get("peak_model"), r.get("peak_reference"),
-                         g.get("threshold"), g.get("met") if not series.get(rep["case"])
+                         g.get("threshold"), g.get("met") if not series.get(rep.case)
                          else None])
     table = "".join("<tr>" + "".join(f"<td>{_fmt(c)}</td>" for c in row) + "</tr>"
                     for row in rows)
@@ -114,19 +115,19 @@ def write_page(out: Path, reports: Sequence[dict[str, Any]], series: dict[str, s
         f"<td>{_fmt(e['met'])}</td><td>{html.escape(_peaks(e))}</td></tr>"
         for s, chans in means.items() for c, e in chans.items())
     groups = "".join(
-        f"<tr><td>{html.escape(rep['case'])}</td><td>{html.escape(g)}</td>"
+        f"<tr><td>{html.escape(rep.case)}</td><td>{html.escape(g)}</td>"
         f"<td>{v['mean_overall']:.3f}</td><td>{_fmt(v['threshold'])}</td>"
         f"<td>{_fmt(v['met'])}</td><td>{_fmt(v.get('inside_band_min'))}</td>"
         f"<td>{_fmt(v.get('met_inside'))}</td></tr>" for rep in reports
-        if not series.get(rep["case"]) for g, v in rep["groups"].items())
+        if not series.get(rep.case) for g, v in rep.groups.items())
     figs = []
     for rep in reports:
-        png = out / rep["case"] / rep["figure"]
+        png = out / rep.case / rep.figure
         if png.is_file():
             data = base64.b64encode(png.read_bytes()).decode("ascii")
             figs.append(f'<figure><img src="data:image/png;base64,{data}" '
-                        f'alt="{html.escape(rep["case"])}"><figcaption>'
-                        f'{html.escape(rep["case"])}: {html.escape(rep.get("description", ""))}'
+                        f'alt="{html.escape(rep.case)}"><figcaption>'
+                        f'{html.escape(rep.case)}: {html.escape(rep.description)}'
                         "</figcaption></figure>")
     versions = ", ".join(tissue_version(t) for t in tissues)
     when = datetime.now(UTC).isoformat(timespec="seconds")
@@ -165,7 +166,7 @@ def _peaks(e: dict[str, Any]) -> str:
             f"tests {lo:.1f}-{hi:.1f})")
 
 
-def markdown(reports: Sequence[dict[str, Any]], series: dict[str, str],
+def markdown(reports: Sequence[CaseRating], series: dict[str, str],
              peak_channels: Mapping[str, Sequence[str]] | None = None) -> str:
     """The catalogue's ratings as Markdown tables (series means, groups, every channel)."""
     means = series_means(reports, series, peak_channels)
@@ -176,18 +177,18 @@ def markdown(reports: Sequence[dict[str, Any]], series: dict[str, str],
             for c, e in chans.items()]
     out += ["", "| case | group | mean overall | threshold | met | least time inside the "
             "corridor | every channel inside > half the time |", "|---|---|---|---|---|---|---|"]
-    out += [f"| {r['case']} | {g} | {v['mean_overall']:.3f} | {_fmt(v['threshold'])} | "
+    out += [f"| {r.case} | {g} | {v['mean_overall']:.3f} | {_fmt(v['threshold'])} | "
             f"{_fmt(v['met'])} | {_fmt(v.get('inside_band_min'))} | "
-            f"{_fmt(v.get('met_inside'))} |" for r in reports if not series.get(r["case"])
-            for g, v in r["groups"].items()]
+            f"{_fmt(v.get('met_inside'))} |" for r in reports if not series.get(r.case)
+            for g, v in r.groups.items()]
     out += ["", "| case | channel | reference | overall | corridor | phase | magnitude | slope "
             "| inside band | peak model | peak reference |", "|---|---|---|---|---|---|---|---|---|"
             "---|---|"]
     for r in reports:
-        for label, row in r["channels"].items():
+        for label, row in r.channels.items():
             cells = [row.get(k) for k in ("overall", "corridor", "phase", "magnitude", "slope",
                                           "inside_band", "peak_model", "peak_reference")]
-            out.append(f"| {r['case']} | {label} | {row.get('reference_kind', '')} | "
+            out.append(f"| {r.case} | {label} | {row.get('reference_kind', '')} | "
                        + " | ".join(_fmt(c) if not isinstance(c, float) or k < 6 else
                                     f"{c:.1f}" for k, c in enumerate(cells)) + " |")
     return "\n".join(out) + "\n"

@@ -15,12 +15,12 @@ from typing import Any
 
 import numpy as np
 
-from pinneck._version import __version__
 from pinneck.exceptions import InputError
-from pinneck.results import RATING_FILE, Result, write_json
+from pinneck.results import Result
 from pinneck.validation.case import CaseChannel, ValidationCase, load_case
 from pinneck.validation.derived import model_signal
 from pinneck.validation.iso18571 import rate
+from pinneck.validation.rating import CaseRating, write_case_rating
 from pinneck.validation.reference import (
     RawCurve,
     ReferenceCurve,
@@ -146,11 +146,11 @@ def rate_case(case: ValidationCase, *, tissue: Any = None, method: str | None = 
 
 
 def run_case(case: ValidationCase | str | Path, out: str | Path, *,
-             progress: bool = False) -> dict[str, Any]:
+             progress: bool = False) -> CaseRating:
     """Run and rate one case; write ``run/``, ``rating.json`` and the figure into ``out``.
 
     Returns:
-        The rating report (the content of ``rating.json``).
+        The rating (the record of ``rating.json``, :class:`~pinneck.validation.rating.CaseRating`).
     """
     case = case if isinstance(case, ValidationCase) else load_case(case)
     folder = Path(out)
@@ -173,12 +173,12 @@ def run_case(case: ValidationCase | str | Path, out: str | Path, *,
 
         png = plot_validation_case(case.name, panels, folder / f"{case.name}.png")
         tissue = result.meta.get("tissue", {})
-        report = {"case": case.name, "file": str(case.path), "kind": case.kind,
-                  "reference": str(case.reference), "reference_kind": case.reference_kind,
-                  "description": case.table.get("description", ""),
-                  "tissue": tissue.get("name"), "muscles": result.meta.get("muscles"),
-                  "channels": rows, "groups": summarise(case, rows), "figure": png.name}
-    report["pinneck_version"] = __version__
-    report["wall_time_s"] = round(time.perf_counter() - start, 2)
-    write_json(folder / RATING_FILE, report)  # pinneck.results writes the folder's files
+        report = CaseRating(
+            case=case.name, file=str(case.path), kind=case.kind, reference=str(case.reference),
+            reference_kind=case.reference_kind,
+            description=str(case.table.get("description", "")), tissue=tissue.get("name"),
+            muscles=result.meta.get("muscles"), channels=rows, groups=summarise(case, rows),
+            figure=png.name)
+    report = report.replace(wall_time_s=round(time.perf_counter() - start, 2))
+    write_case_rating(report, folder)
     return report

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from pinneck.validation.case import ValidationCase
+from pinneck.validation.rating import CaseRating
 from pinneck.validation.reference import read_multiheader
 
 #: Directions of the Nightingale file, their header name and the sign of the moment.
@@ -84,7 +85,7 @@ def segment_rows(case: ValidationCase, *, tissue: Any = None, axes: Any = None
     return rows
 
 
-def run_segments(case: ValidationCase, folder: Path) -> dict[str, Any]:
+def run_segments(case: ValidationCase, folder: Path) -> CaseRating:
     """Rate every segment channel in both directions; write the figure; return the report."""
     from pinneck.viz.charts import figure_grid, save_png
 
@@ -96,11 +97,11 @@ def run_segments(case: ValidationCase, folder: Path) -> dict[str, Any]:
     every = all(r["inside_every_moment"] for r in rows.values())
     groups = {"segments": {"mean_overall": float(np.mean([r["overall"] for r in rows.values()])),
                            "threshold": 1.0, "met": every}}
-    return {"case": case.name, "file": str(case.path), "kind": case.kind,
-            "reference": str(case.reference), "reference_kind": "corridor",
-            "description": case.table.get("description", ""), "tissue": tissue.name,
-            "muscles": False, "channels": rows, "groups": groups, "figure": png.name,
-            "score": "fraction of loaded moments with the rotation inside the bounds"}
+    return CaseRating(
+        case=case.name, file=str(case.path), kind=case.kind, reference=str(case.reference),
+        reference_kind="corridor", description=str(case.table.get("description", "")),
+        tissue=tissue.name, muscles=False, channels=rows, groups=groups, figure=png.name,
+        score="fraction of loaded moments with the rotation inside the bounds")
 
 
 def _read(case: ValidationCase, direction: str, curve: str) -> tuple[np.ndarray, np.ndarray]:
