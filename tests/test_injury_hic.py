@@ -125,7 +125,7 @@ def test_bad_input_names_the_argument(kwargs: dict, message: str) -> None:
 def test_unsorted_and_uneven_time_are_refused() -> None:
     with pytest.raises(InputError, match="time_s: sample 2: found 0.0; allowed: strictly"):
         hic([0.0, 0.001, 0.0], [1.0, 1.0, 1.0])
-    with pytest.raises(InputError, match="time_s: step 1 .*constant sample period"):
+    with pytest.raises(InputError, match=r"time_s: sample 2: .*uniform time steps of 0\.001 s"):
         hic([0.0, 0.001, 0.003, 0.004], [1.0, 1.0, 1.0, 1.0])
 
 

@@ -371,7 +371,7 @@ def test_unsorted_time():
     with pytest.raises(InputError) as info:
         rate(t, pulse(T10), pulse(T10))
     assert message(info) == (
-        "time: index 6: found 0.0005; allowed: strictly increasing values (time[5] = 0.0006)"
+        "time: index 6: found 0.0005; allowed: strictly increasing times (index 5: 0.0006 s)"
     )
 
 
@@ -380,9 +380,9 @@ def test_uneven_time():
     t[400:] += 0.5 * DT
     with pytest.raises(InputError) as info:
         rate(t, pulse(T10), pulse(T10))
-    assert message(info).startswith("time: time[400] - time[399]: found 0.00015")
-    assert info.value.value == pytest.approx(1.5e-4, rel=1e-9)  # 1 step + the 0.5 step added
-    assert message(info).endswith("; allowed: uniform steps of 0.0001 s (±0.1%)")
+    assert message(info) == (  # 1 step + the 0.5 step added
+        "time: index 400: found 0.04005; allowed: uniform time steps of 0.0001 s (±0.1%); the "
+        "step from index 399 is 0.00015 s: resample the record first")
 
 
 def test_too_few_samples():

@@ -163,8 +163,8 @@ def test_sample_rate_below_ten_times_the_class_is_refused() -> None:
 @pytest.mark.parametrize(("time", "message"), [
     ([0.0, 0.2, 0.1, 0.3], "time_s: sample 2: found 0.1; allowed: strictly increasing times"),
     ([0.0, 0.1, 0.1, 0.2], "time_s: sample 2: found 0.1; allowed: strictly increasing"),
-    ([0.0, 0.25, 0.75, 1.0], r"time_s: step 1 \(0.25 to 0.75\): found 0.5; allowed: a constant "
-     r"sample period of 0.25 s"),
+    ([0.0, 0.25, 0.75, 1.0], r"time_s: sample 2: found 0.75; allowed: uniform time steps of "
+     r"0.25 s \(±0.1%\); the step from sample 1 is 0.5 s: resample the record first"),
     ([0.0, float("nan"), 0.2], "time_s: sample 1: found nan; allowed: finite times"),
     ([[0.0, 0.1]], r"time_s: found 'array of shape \(1, 2\)'; allowed: a 1-D array"),
     ([0.0], "time_s: found '1 samples'; allowed: at least 2 samples"),

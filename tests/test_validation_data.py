@@ -250,9 +250,9 @@ def _jitter_line_12(lines):  # line 12 holds t = 5.0 ms; make it 5.2 ms
 
 @pytest.mark.parametrize("edit, message", [
     (_swap_lines_10_11, "time_ms, line 11: found 4.0; allowed: strictly increasing times "
-     "(line 10: 4.5 ms)"),
+     "(time_ms, line 10: 4.5 ms)"),
     (_jitter_line_12, "time_ms, line 12: found 5.2; allowed: uniform time steps of 0.5 ms "
-     "(±0.1%); the step from line 11 is 0.7000000000000002 ms"),
+     "(±0.1%); the step from time_ms, line 11 is 0.7 ms: resample the record first"),
 ])
 def test_unsorted_or_uneven_time(tmp_path, edit, message):
     path = write(tmp_path, "subject-1.csv", edit_nbdl(edit))

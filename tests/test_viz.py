@@ -255,8 +255,11 @@ def test_replay_decimation_and_compare(runs):
     assert len({m["color"] for m in ghost}) == 1
     assert any(m["opacity"] == 1.0 for m in solid)
     assert any(p.startswith("/meshcat/pinneck/1_helmet/helmet/") for p in mats)  # its shell
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match="--speed: found 0; allowed: a positive playback"):
         replay_html(runs["nbdl"], speed=0)
+    with pytest.raises(InputError, match=r"replay option: spead: found 0\.1; allowed: fps, "
+                       r"speed, layout"):
+        replay_html(runs["nbdl"], spead=0.1)
 
 
 def test_replay_command_writes_html(runs, tmp_path, capsys):
@@ -281,11 +284,12 @@ def _strip_ids(value):
 def test_static_export_matches_meshcat_server(runs):
     """The serverless recorder yields the commands a real meshcat server's static_html() has."""
     meshcat = pytest.importorskip("meshcat")
-    from pinneck.viz.replay import _prepare
+    from pinneck.viz.replay import ReplayOptions, _prepare
     from pinneck.viz.scene import build_scene
     from pinneck.viz.static import decode_commands, static_visualizer
 
-    placed, times = _prepare([runs["nbdl"]], "side", 0.45, 0.4, 50.0, 1.0)
+    placed, times = _prepare([runs["nbdl"]], ReplayOptions(
+        layout="side", offset=0.45, opacity=0.4, fps=50.0, speed=1.0, repetitions=1))
     try:
         live = meshcat.Visualizer()
     except Exception as exc:  # no free port, no loopback...

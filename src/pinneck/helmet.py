@@ -38,7 +38,7 @@ import pinocchio as pin
 import yourdfpy
 
 from pinneck.checks.physical import check_helmet
-from pinneck.checks.urdf import check_urdf_file
+from pinneck.checks.urdf import read_urdf_file
 from pinneck.exceptions import InputError, ModelError, NotFoundError
 from pinneck.model import resolve_urdf
 from pinneck.model_check import check_inertia
@@ -91,14 +91,7 @@ def _inertia_matrix(mass: float, inertia: object, radius: float,
 
 def read_urdf(path: str | Path) -> yourdfpy.URDF:
     """Read a URDF (bundled name or path) without loading meshes."""
-    src = resolve_urdf(path)
-    check_urdf_file(src)
-    try:
-        return yourdfpy.URDF.load(str(src), build_scene_graph=False, load_meshes=False,
-                                  build_collision_scene_graph=False,
-                                  load_collision_meshes=False)
-    except Exception as exc:  # yourdfpy raises assorted XML and value errors
-        raise ModelError(src, None, f"cannot be read as URDF: {exc}") from exc
+    return read_urdf_file(resolve_urdf(path))
 
 
 def write_urdf(urdf: yourdfpy.URDF, out: str | Path, src_dir: Path) -> Path:

@@ -20,7 +20,7 @@ import pinocchio as pin
 import yourdfpy
 
 from pinneck.checks.files import path_of
-from pinneck.checks.urdf import check_urdf_file
+from pinneck.checks.urdf import read_urdf_file
 from pinneck.exceptions import ImpossibleInertiaError, InputError, ModelError, NotFoundError
 from pinneck.model_check import check_inertia
 from pinneck.seed_tables import CHAIN_ORDER  # the URDF chain's component order
@@ -215,12 +215,7 @@ def load_model(name_or_path: str | Path = "head_neck", *,
     """
     path = resolve_urdf(name_or_path)
     locked = parse_lock(lock)
-    check_urdf_file(path)
-    try:
-        urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False,
-                                  build_collision_scene_graph=False)
-    except Exception as exc:  # yourdfpy raises assorted XML and value errors
-        raise ModelError(path, None, f"cannot be read as URDF: {exc}") from exc
+    urdf = read_urdf_file(path)
     massive = {n for n, link in urdf.link_map.items() if link.inertial is not None
                and link.inertial.mass is not None and link.inertial.mass > 0}
     for name, link in urdf.link_map.items():

@@ -34,8 +34,9 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -116,6 +117,40 @@ def first_uneven_step(t: NDArray[np.float64], rtol: float = UNIFORM_RTOL
     return (int(off[0]) + 1, step) if off.size else None
 
 
+def require_uniform_steps(t: NDArray[np.float64], *, source: str | Path,
+                          sample: Callable[[int], str], unit: str = "s",
+                          rtol: float = UNIFORM_RTOL) -> float:
+    """Refuse times that do not increase strictly in uniform steps; return the median step.
+
+    The one check of every time base read (arrays, NBDL files, ISO/TS 18571 inputs).
+
+    Args:
+        t: Sample times, shape (N,), N >= 2, finite.
+        source: What the times come from: an argument name or a file (the error's first part).
+        sample: Names sample ``k`` in messages (``"sample 3"``, ``"time_ms, line 12"``).
+        unit: Unit of ``t`` in messages.
+        rtol: Allowed relative deviation of each step from the median step (``inf``: any
+            increasing steps).
+
+    Raises:
+        InputError: At the first sample that does not come after the one before it, or that
+            ends a step off the median step by more than ``rtol`` of it (the sample named).
+    """
+    k = first_backward_step(t)
+    if k is not None:
+        raise InputError(source, sample(k), float(t[k]),
+                         f"strictly increasing times ({sample(k - 1)}: {float(t[k - 1])!r} "
+                         f"{unit})")
+    uneven = first_uneven_step(t, rtol) if math.isfinite(rtol) else None
+    if uneven is not None:
+        k, step = uneven
+        raise InputError(source, sample(k), float(t[k]),
+                         f"uniform time steps of {step:.6g} {unit} (±{rtol:.1%}); the step "
+                         f"from {sample(k - 1)} is {float(t[k] - t[k - 1]):.6g} {unit}: "
+                         "resample the record first")
+    return float(np.median(np.diff(t)))
+
+
 def check_time(
     time_s: ArrayLike, *, name: str = "time_s", min_samples: int = 2, uniform: bool = True
 ) -> NDArray[np.float64]:
@@ -142,21 +177,8 @@ def check_time(
     bad = np.flatnonzero(~np.isfinite(t))
     if bad.size:
         raise InputError(name, f"sample {bad[0]}", float(t[bad[0]]), "finite times [s]")
-    i = first_backward_step(t)
-    if i is not None:
-        raise InputError(
-            name, f"sample {i}", float(t[i]),
-            f"strictly increasing times (sample {i - 1} is {float(t[i - 1])!r})",
-        )
-    uneven = first_uneven_step(t) if uniform and t.size > 2 else None
-    if uneven is not None:
-        k, step = uneven
-        raise InputError(
-            name, f"step {k - 1} ({float(t[k - 1])!r} to {float(t[k])!r})",
-            float(t[k] - t[k - 1]),
-            f"a constant sample period of {step!r} s (within {UNIFORM_RTOL:.1%}); "
-            "resample the record first",
-        )
+    require_uniform_steps(t, source=name, sample=lambda k: f"sample {k}",
+                          rtol=UNIFORM_RTOL if uniform and t.size > 2 else math.inf)
     return t
 
 

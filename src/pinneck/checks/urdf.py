@@ -10,12 +10,16 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pinneck.checks import limits
 from pinneck.checks.files import read_text
 from pinneck.exceptions import ModelError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import yourdfpy
 
 #: Numeric attributes per element: attribute -> how many numbers.
 _NUMERIC: dict[str, dict[str, int]] = {
@@ -98,6 +102,27 @@ def check_urdf_file(path: str | Path) -> None:
                                  line=elem.sourceline)
     for inertial in root.iter("inertial"):
         _check_inertial(p, inertial)
+
+
+def read_urdf_file(path: str | Path, *, scene_graph: bool = False) -> yourdfpy.URDF:
+    """Check a URDF file (:func:`check_urdf_file`) and read it with yourdfpy, meshes unloaded.
+
+    Args:
+        path: The URDF file.
+        scene_graph: Build yourdfpy's scene graph of the visuals (for drawing them).
+
+    Raises:
+        ModelError: The file fails a check, or yourdfpy cannot read it (its message quoted).
+    """
+    import yourdfpy
+
+    check_urdf_file(path)
+    try:
+        return yourdfpy.URDF.load(str(path), build_scene_graph=scene_graph, load_meshes=False,
+                                  build_collision_scene_graph=False,
+                                  load_collision_meshes=False)
+    except Exception as exc:  # yourdfpy raises assorted XML and value errors
+        raise ModelError(path, None, f"cannot be read as URDF: {exc}") from exc
 
 
 #: Attributes an element must have: tag -> attributes.

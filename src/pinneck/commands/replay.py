@@ -86,17 +86,20 @@ def _run(args: argparse.Namespace) -> int:
     from pinneck.viz.replay import require_meshcat
 
     require_meshcat()
-    options = dict(compare=args.compare, fps=args.fps, speed=args.speed, layout=args.layout,
-                   offset=args.offset, opacity=args.opacity, repetitions=args.repeat,
-                   follow=args.follow, view=args.view, anatomy=not args.urdf_visuals)
+    from pinneck.viz.replay import ReplayOptions
+
+    options = ReplayOptions(fps=args.fps, speed=args.speed, layout=args.layout,
+                            offset=args.offset, opacity=args.opacity, repetitions=args.repeat,
+                            follow=args.follow, view=args.view, anatomy=not args.urdf_visuals)
     if args.html is not None:
         from pinneck.viz.replay import write_replay_html
 
-        out = write_replay_html(args.directory, args.html, **options)
+        out = write_replay_html(args.directory, args.html, compare=args.compare,
+                                options=options)
         print(f"pinneck replay: wrote {out} ({out.stat().st_size / 1e6:.2f} MB)")
         return 0
     from pinneck.viz.replay import serve_replay
 
-    serve_replay(args.directory, zmq_url=args.zmq_url, open_browser=args.open,
-                 wait=not args.no_wait, host=args.host, **options)
+    serve_replay(args.directory, args.compare, options, zmq_url=args.zmq_url,
+                 open_browser=args.open, wait=not args.no_wait, host=args.host)
     return 0

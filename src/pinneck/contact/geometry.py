@@ -52,10 +52,9 @@ def head_spheres(urdf_path: str | Path, link: str = "head") -> tuple[Sphere, ...
     Raises:
         ModelError: The link has no collision sphere (contacts need one).
     """
-    import yourdfpy
+    from pinneck.checks.urdf import read_urdf_file
 
-    urdf = yourdfpy.URDF.load(str(urdf_path), build_scene_graph=False, load_meshes=False,
-                              build_collision_scene_graph=False)
+    urdf = read_urdf_file(urdf_path)
     if link not in urdf.link_map:
         raise ModelError(urdf_path, link, "has no such link for the contact shape")
     out = []

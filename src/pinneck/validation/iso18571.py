@@ -83,7 +83,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pinneck.exceptions import InputError
-from pinneck.signals import UNIFORM_RTOL, first_backward_step, first_uneven_step
+from pinneck.signals import require_uniform_steps
 from pinneck.validation.iso18571_scores import (
     A0,
     B0,
@@ -190,7 +190,7 @@ def rate(
         raise InputError("time", "length", t.size, f"at least {MIN_INPUT_SAMPLES} samples")
     for name, values in (("time", t), ("reference", ref), ("candidate", cand)):
         _check_finite(name, values)
-    step = _check_time(t)
+    step = require_uniform_steps(t, source="time", sample=lambda k: f"index {k}")
 
     start, end = _interval(t, t_start, t_end)
     # The argument to blame for a bad interval: the bound given, else time itself.
@@ -277,28 +277,6 @@ def _check_finite(name: str, values: NDArray[np.float64]) -> None:
     if bad.size:
         k = int(bad[0])
         raise InputError(name, f"index {k}", float(values[k]), "finite numbers")
-
-
-def _check_time(t: NDArray[np.float64]) -> float:
-    """Check that time increases strictly in uniform steps; return the step [s]."""
-    k = first_backward_step(t)
-    if k is not None:
-        raise InputError(
-            "time",
-            f"index {k}",
-            float(t[k]),
-            f"strictly increasing values (time[{k - 1}] = {float(t[k - 1])!r})",
-        )
-    uneven = first_uneven_step(t)
-    if uneven is not None:
-        k, step = uneven
-        raise InputError(
-            "time",
-            f"time[{k}] - time[{k - 1}]",
-            float(t[k] - t[k - 1]),
-            f"uniform steps of {step:.6g} s (±{UNIFORM_RTOL:.1%})",
-        )
-    return float(np.median(np.diff(t)))
 
 
 def _interval(

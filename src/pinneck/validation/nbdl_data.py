@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 from pinneck.checks.tables import check_nbdl_columns
 from pinneck.exceptions import InputError, NotFoundError
 from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.signals import UNIFORM_RTOL, first_backward_step, first_uneven_step
+from pinneck.signals import require_uniform_steps
 from pinneck.validation._common import _DEG, _frozen, _number, _read_path
 
 __all__ = [
@@ -255,7 +255,8 @@ def load_nbdl(path_or_subject: str | int | os.PathLike[str]) -> NbdlTest:
     subject = match.group("id") if match else path.stem
     columns, lines = _parse_nbdl(text, source)
     time_ms = columns[NBDL_TIME_COLUMN]
-    _check_times(time_ms, lines, source, NBDL_TIME_COLUMN, "ms")
+    require_uniform_steps(time_ms, source=source, unit="ms",
+                          sample=lambda k: f"{NBDL_TIME_COLUMN}, line {lines[k]}")
     check_nbdl_columns(source, columns, lines, {c.column: c.file_unit for c in NBDL_CHANNELS},
                        NBDL_TIME_COLUMN)
     arrays = {c.name: _frozen(columns[c.column] * c.factor) for c in NBDL_CHANNELS}
@@ -290,27 +291,3 @@ def _parse_nbdl(text: str, source: str) -> tuple[dict[str, NDArray[np.float64]],
             values[k, c] = _number(cell, source, f"{header[c]}, line {line}")
     columns = {name: values[:, c].copy() for c, name in enumerate(header)}
     return columns, [line for line, _ in data]
-
-
-def _check_times(
-    times: NDArray[np.float64], lines: list[int], source: str, column: str, unit: str
-) -> None:
-    """Check that times increase strictly in uniform steps; ``lines``: each row's line."""
-    k = first_backward_step(times)
-    if k is not None:
-        raise InputError(
-            source,
-            f"{column}, line {lines[k]}",
-            float(times[k]),
-            f"strictly increasing times (line {lines[k - 1]}: {float(times[k - 1])!r} {unit})",
-        )
-    uneven = first_uneven_step(times)
-    if uneven is not None:
-        k, step = uneven
-        raise InputError(
-            source,
-            f"{column}, line {lines[k]}",
-            float(times[k]),
-            f"uniform time steps of {step!r} {unit} (±{UNIFORM_RTOL:.1%}); the step from "
-            f"line {lines[k - 1]} is {float(times[k] - times[k - 1])!r} {unit}",
-        )

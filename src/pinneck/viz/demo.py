@@ -116,12 +116,11 @@ def write_demo_run(
     Returns:
         The folder.
     """
-    import yourdfpy
+    from pinneck.checks.urdf import read_urdf_file
 
     folder = Path(directory)
     urdf_path = _copy_model(folder, model, helmet)
-    urdf = yourdfpy.URDF.load(str(urdf_path), load_meshes=False,
-                              build_collision_scene_graph=False, load_collision_meshes=False)
+    urdf = read_urdf_file(urdf_path, scene_graph=True)
     t = np.arange(int(round(duration / dt)) + 1) * dt
     s = _profile(t)
     theta = np.radians(flexion_deg) * s

@@ -15,7 +15,9 @@ from __future__ import annotations
 import time
 import webbrowser
 from collections.abc import Sequence
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -55,29 +57,81 @@ def require_meshcat(command: str = "pinneck replay") -> None:
         raise MeshcatMissingError(command) from exc
 
 
-def _prepare(directories: Sequence[Result | str | Path], layout: str, offset: float, opacity: float,
-             fps: float | None, speed: float, repetitions: int | None = 1, follow: str = "t1"
+@dataclass(frozen=True)
+class ReplayOptions:
+    """How a replay is drawn and played (:func:`replay_html`, :func:`serve_replay`).
+
+    Attributes:
+        fps: Frames per simulated second [1/s]; default: the sample rate, at most 1000.
+        speed: Playback speed relative to real time (0.05: twenty times slower); the page's
+            speed menu changes it.
+        layout: ``"overlay"`` (compared runs as grey translucent ghosts in place) or
+            ``"side"`` (offset in Y).
+        offset: Y offset between runs side by side [m].
+        opacity: Opacity of compared runs when overlaid (0 to 1).
+        repetitions: How many times the animation plays; ``None``: it loops.
+        follow: Keep this point in place by removing its translation: ``"t1"`` (default; the
+            torso mass centre when T1 has no channels), ``"torso"``, or ``"none"`` (world).
+        view: ``"auto"`` (sagittal for frontal and rear pulses, frontal for side pulses),
+            ``"sagittal"`` or ``"frontal"``.
+        anatomy: Draw the anatomical shapes (``False``: the URDF visuals).
+
+    Raises:
+        InputError: On an option out of range (named as its command-line flag).
+    """
+
+    fps: float | None = None
+    speed: float = DEFAULT_SPEED
+    layout: str = "overlay"
+    offset: float = DEFAULT_OFFSET
+    opacity: float = DEFAULT_OPACITY
+    repetitions: int | None = None
+    follow: str = "t1"
+    view: str = "auto"
+    anatomy: bool = True
+
+    def __post_init__(self) -> None:
+        if self.repetitions is not None and self.repetitions < 1:
+            raise InputError("--repeat", None, self.repetitions,
+                             "a whole number of plays, at least 1")
+        if self.follow not in FOLLOW:
+            raise InputError("--follow", None, self.follow, ", ".join(FOLLOW))
+        if self.layout not in LAYOUTS:
+            raise InputError("--layout", None, self.layout, " or ".join(LAYOUTS))
+        if not self.speed > 0:
+            raise InputError("--speed", None, self.speed,
+                             "a positive playback speed (1: real time)")
+        if not 0.0 <= self.opacity <= 1.0:
+            raise InputError("--opacity", None, self.opacity, "a number from 0 to 1")
+
+    @classmethod
+    def of(cls, options: ReplayOptions | None = None, **changes: Any) -> ReplayOptions:
+        """``options`` (default: the defaults) with ``changes``; an unknown name is refused.
+
+        Raises:
+            InputError: On an unknown option (the known ones listed) or a bad value.
+        """
+        known = [f.name for f in fields(cls)]
+        for name in changes:
+            if name not in known:
+                raise InputError("replay option", name, changes[name], ", ".join(known))
+        return replace(options or cls(), **changes)
+
+
+def _prepare(directories: Sequence[Result | str | Path], options: ReplayOptions
              ) -> tuple[list, np.ndarray]:
-    """Check the options, load the runs and place them; return them and the frame times."""
+    """Load the runs and place them; return them and the frame times."""
     from pinneck.viz.scene import SceneRun
 
-    if repetitions is not None and repetitions < 1:
-        raise InputError("--repeat", None, repetitions, "a whole number of plays, at least 1")
-    if follow not in FOLLOW:
-        raise InputError("--follow", None, follow, ", ".join(FOLLOW))
-    if layout not in LAYOUTS:
-        raise InputError("--layout", None, layout, " or ".join(LAYOUTS))
-    if not speed > 0:
-        raise InputError("--speed", None, speed, "a positive playback speed (1: real time)")
-    if not 0.0 <= opacity <= 1.0:
-        raise InputError("--opacity", None, opacity, "a number from 0 to 1")
     runs = [load_run(d) for d in directories]
     placed = []
+    side = options.layout == "side"
     for k, run in enumerate(runs):
-        side = layout == "side"
         placed.append(SceneRun(run, load_visuals(run.urdf_path),
-                               offset=(0.0, k * offset if side else 0.0, 0.0),
-                               opacity=1.0 if (side or k == 0) else opacity, follow=follow))
+                               offset=(0.0, k * options.offset if side else 0.0, 0.0),
+                               opacity=1.0 if (side or k == 0) else options.opacity,
+                               follow=options.follow))
+    fps = options.fps
     if fps is None:
         finest = min(1.0 / float(np.median(np.diff(r.time))) for r in runs)
         fps = min(finest, DEFAULT_MAX_FPS)
@@ -117,34 +171,16 @@ def _notes(placed: list, info: object) -> list[str]:
 def replay_html(
     directory: Result | str | Path,
     compare: Sequence[Result | str | Path] = (),
-    fps: float | None = None,
-    speed: float = DEFAULT_SPEED,
-    layout: str = "overlay",
-    offset: float = DEFAULT_OFFSET,
-    opacity: float = DEFAULT_OPACITY,
-    repetitions: int | None = None,
-    follow: str = "t1",
-    view: str = "auto",
-    anatomy: bool = True,
+    options: ReplayOptions | None = None,
+    **changes: Any,
 ) -> str:
     """The self-contained, offline replay page of one run (and the runs compared with it).
 
     Args:
         directory: The run, or its results folder.
-        compare: Further runs (or their folders) shown with it (``overlay``: grey translucent
-            ghosts in place; ``side``: offset in Y).
-        fps: Frames per simulated second [1/s]; default: the sample rate, at most 1000.
-        speed: Playback speed relative to real time (0.05: twenty times slower); the page's
-            speed menu changes it.
-        layout: ``"overlay"`` or ``"side"``.
-        offset: Y offset between runs side by side [m].
-        opacity: Opacity of compared runs when overlaid (0 to 1).
-        repetitions: How many times the animation plays; ``None``: it loops.
-        follow: Keep this point in place by removing its translation: ``"t1"`` (default; the
-            torso mass centre when T1 has no channels), ``"torso"``, or ``"none"`` (world).
-        view: ``"auto"`` (sagittal for frontal and rear pulses, frontal for side pulses),
-            ``"sagittal"`` or ``"frontal"``.
-        anatomy: Draw the anatomical shapes (``False``: the URDF visuals).
+        compare: Further runs (or their folders) shown with it (see ``layout``).
+        options: How it is drawn and played (:class:`ReplayOptions`; default: its defaults).
+        **changes: Single options changed by name (``speed=0.1``, ``fps=100``...).
 
     Returns:
         The HTML page (meshcat viewer inlined, geometry once, transforms per frame, the
@@ -152,19 +188,21 @@ def replay_html(
 
     Raises:
         MeshcatMissingError: meshcat is not installed.
+        InputError: On an unknown or bad option.
     """
     require_meshcat()
     from pinneck.viz.controls import controls_html
     from pinneck.viz.scene import build_scene
     from pinneck.viz.static import static_visualizer
 
-    placed, times = _prepare([directory, *compare], layout, offset, opacity, fps, speed,
-                             repetitions, follow)
+    opts = ReplayOptions.of(options, **changes)
+    placed, times = _prepare([directory, *compare], opts)
     names = ", ".join(p.run.label for p in placed)
-    vis = static_visualizer(f"pinneck replay: {names}", _legend(placed, speed, layout))
-    info = build_scene(vis, placed, times, speed=speed, repetitions=repetitions or LOOP,
-                       view=view, anatomy=anatomy)
-    vis.window.extra = controls_html(info, speed=speed, notes=_notes(placed, info))
+    vis = static_visualizer(f"pinneck replay: {names}", _legend(placed, opts.speed, opts.layout))
+    info = build_scene(vis, placed, times, speed=opts.speed,
+                       repetitions=opts.repetitions or LOOP, view=opts.view,
+                       anatomy=opts.anatomy)
+    vis.window.extra = controls_html(info, speed=opts.speed, notes=_notes(placed, info))
     return vis.static_html()
 
 
@@ -186,41 +224,28 @@ def write_replay_html(directory: Result | str | Path, out: str | Path, **options
 def serve_replay(
     directory: Result | str | Path,
     compare: Sequence[Result | str | Path] = (),
+    options: ReplayOptions | None = None,
+    *,
     zmq_url: str | None = None,
     open_browser: bool = False,
     wait: bool = True,
-    fps: float | None = None,
-    speed: float = DEFAULT_SPEED,
-    layout: str = "overlay",
-    offset: float = DEFAULT_OFFSET,
-    opacity: float = DEFAULT_OPACITY,
-    repetitions: int | None = None,
-    follow: str = "t1",
-    view: str = "auto",
-    anatomy: bool = True,
     host: str = DEFAULT_HOST,
+    **changes: Any,
 ) -> str:
     """Show runs in a live meshcat viewer and print its URL.
 
     Args:
         directory: The run, or its results folder.
         compare: Further results folders (see :func:`replay_html`).
+        options: How it is drawn and played (:class:`ReplayOptions`; default: its defaults).
         zmq_url: Existing ``meshcat-server`` to use (``tcp://127.0.0.1:6000``); default: start
             one in a subprocess, which lives as long as this process.
         open_browser: Open the viewer URL in the default browser.
         wait: Block until Ctrl-C (needed to keep a server started here alive).
-        fps: Frames per simulated second [1/s] (see :func:`replay_html`).
-        speed: Playback speed relative to real time.
-        layout: ``"overlay"`` or ``"side"``.
-        offset: Y offset between runs side by side [m].
-        opacity: Opacity of compared runs when overlaid (0 to 1).
-        repetitions: How many times the animation plays; ``None``: it loops.
-        follow: ``"t1"``, ``"torso"`` or ``"none"`` (see :func:`replay_html`).
-        view: ``"auto"``, ``"sagittal"`` or ``"frontal"`` (see :func:`replay_html`).
-        anatomy: Draw the anatomical shapes.
         host: Address the server started here binds to: loopback (``127.0.0.1``, the
             default) or another address of this machine (``0.0.0.0``: every interface; then
             anyone who can reach the machine can open the viewer, which has no password).
+        **changes: Single options changed by name (``speed=0.1``...).
 
     Returns:
         The viewer URL (meshcat's own controls; the load colours and the page's controls are
@@ -234,15 +259,15 @@ def serve_replay(
 
     from pinneck.viz.scene import build_scene
 
-    placed, times = _prepare([directory, *compare], layout, offset, opacity, fps, speed,
-                             repetitions, follow)
+    opts = ReplayOptions.of(options, **changes)
+    placed, times = _prepare([directory, *compare], opts)
 
     def show(url_zmq: str) -> str:
         vis = meshcat.Visualizer(zmq_url=url_zmq)
-        build_scene(vis, placed, times, speed=speed, repetitions=repetitions or LOOP,
-                    view=view, anatomy=anatomy)
+        build_scene(vis, placed, times, speed=opts.speed, repetitions=opts.repetitions or LOOP,
+                    view=opts.view, anatomy=opts.anatomy)
         url = vis.url()
-        print(f"pinneck replay: {_legend(placed, speed, layout)}")
+        print(f"pinneck replay: {_legend(placed, opts.speed, opts.layout)}")
         if open_browser:
             webbrowser.open(url, new=2)
         if wait:

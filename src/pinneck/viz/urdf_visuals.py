@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pinneck.checks.urdf import check_urdf_file
+from pinneck.checks.urdf import read_urdf_file
 from pinneck.exceptions import ModelError, NotFoundError
 
 #: Colour of visuals without a material (RGBA, 0 to 1).
@@ -153,19 +153,12 @@ def load_visuals(urdf_path: str | Path) -> ModelVisuals:
         NotFoundError: The URDF or a mesh file does not exist.
         ModelError: The URDF cannot be parsed.
     """
-    import yourdfpy
-
     path = Path(urdf_path)
     if not path.is_file():
         folder = path.parent
         available = [p.name for p in folder.iterdir()] if folder.is_dir() else []
         raise NotFoundError(f"file in {folder}", path.name, available)
-    check_urdf_file(path)
-    try:
-        urdf = yourdfpy.URDF.load(str(path), load_meshes=False, build_collision_scene_graph=False,
-                                  load_collision_meshes=False)
-    except Exception as exc:  # yourdfpy raises assorted errors on malformed XML
-        raise ModelError(path, None, f"cannot parse URDF: {exc}") from exc
+    urdf = read_urdf_file(path, scene_graph=True)
     named = {m.name: tuple(float(c) for c in m.color.rgba)
              for m in (urdf.robot.materials or []) if m.color is not None}
     visuals: list[Visual] = []
