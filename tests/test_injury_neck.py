@@ -45,7 +45,8 @@ def test_nij_size_and_explicit_intercepts() -> None:
     # 5th female, 49 CFR 571.208 S15.3.6: Fzc 4287 N in tension -> pure tension 4287 N gives 1.0
     r = nij(T, np.full(T.size, 4287.0), np.zeros(T.size), size="5th_female")
     assert (r.mode, r.value) == ("NTF", pytest.approx(1.0))  # My = 0 counts as flexion
-    own = NijIntercepts(1000.0, 1000.0, 100.0, 100.0, "test")
+    own = NijIntercepts(tension_n=1000.0, compression_n=1000.0, flexion_nm=100.0,
+                        extension_nm=100.0, source="test")
     assert nij(T, np.full(T.size, -500.0), np.full(T.size, -20.0), intercepts=own).value == \
         pytest.approx(0.7)  # 500/1000 + 20/100
     with pytest.raises(InputError, match="size: found 'adult'; allowed: one of 50th_male, "
@@ -62,7 +63,8 @@ def test_nij_bad_input_names_the_argument() -> None:
     with pytest.raises(InputError, match="intercepts: force negative: found 0.0; allowed: a "
                        "positive intercept"):
         nij(T, np.zeros(T.size), np.zeros(T.size),
-            intercepts=NijIntercepts(1.0, 0.0, 1.0, 1.0, "bad"))
+            intercepts=NijIntercepts(tension_n=1.0, compression_n=0.0, flexion_nm=1.0,
+                                     extension_nm=1.0, source="bad"))
 
 
 def test_nkm_intercepts_and_modes_by_hand() -> None:

@@ -76,6 +76,21 @@ def _write_and_run(files: dict[str, bytes | str], main: str, use_cli: bool
     return run
 
 
+def _case(kind: str, what: str, files: dict[str, bytes | str], blamed: str, cli: bool
+          ) -> Case:
+    """A case that writes ``files``, runs their scenario.toml and blames the file ``blamed``."""
+    return Case(kind, what, _write_and_run(files, "scenario.toml", cli), (blamed,),
+                "out" if cli else None)
+
+
+def _beside_scenario(section: str, key: str, name: str, content: bytes | str
+                     ) -> dict[str, bytes | str]:
+    """The files of a scenario whose ``[section] key`` names the file ``name`` beside it."""
+    scen = base_scenario()
+    scen[section][key] = name
+    return {name: content, "scenario.toml": to_toml(scen)}
+
+
 def scenario_cases(rng: random.Random, n: int) -> list[Case]:
     cases = []
     for _ in range(n):
@@ -86,8 +101,7 @@ def scenario_cases(rng: random.Random, n: int) -> list[Case]:
         else:
             data, what = mutate_dict(rng, base_scenario(), protect=(("name",),))
             files = {"scenario.toml": to_toml(data)}
-        cases.append(Case("scenario", what, _write_and_run(files, "scenario.toml", cli),
-                          ("scenario.toml",), "out" if cli else None))
+        cases.append(_case("scenario", what, files, "scenario.toml", cli))
     return cases
 
 
@@ -114,10 +128,8 @@ def integration_cases(rng: random.Random, n: int) -> list[Case]:
         if rng.random() < 0.3:  # a second one
             k2 = rng.choice(keys)
             data["integration"][k2] = rng.choice(pool[k2])
-        files = {"scenario.toml": to_toml(data)}
-        cases.append(Case("integration", f"integration {data['integration']}"[:140],
-                          _write_and_run(files, "scenario.toml", cli), ("scenario.toml",),
-                          "out" if cli else None))
+        cases.append(_case("integration", f"integration {data['integration']}"[:140],
+                           {"scenario.toml": to_toml(data)}, "scenario.toml", cli))
     return cases
 
 
@@ -136,9 +148,8 @@ def helmet_cases(rng: random.Random, n: int) -> list[Case]:
                                                       ("integration",), ("tissue",),
                                                       ("simulation",), ("model", "urdf"),
                                                       ("model", "lock")))
-        files = {"scenario.toml": to_toml(data)}
-        cases.append(Case("helmet", what, _write_and_run(files, "scenario.toml", cli),
-                          ("scenario.toml",), "out" if cli else None))
+        cases.append(_case("helmet", what, {"scenario.toml": to_toml(data)}, "scenario.toml",
+                           cli))
     return cases
 
 
@@ -154,11 +165,8 @@ def tissue_cases(rng: random.Random, n: int) -> list[Case]:
         else:
             data, what = mutate_dict(rng, base)
             tissue = to_toml(data)
-        scen = base_scenario()
-        scen["tissue"]["file"] = "tissue.toml"
-        files = {"tissue.toml": tissue, "scenario.toml": to_toml(scen)}
-        cases.append(Case("tissue", what, _write_and_run(files, "scenario.toml", cli),
-                          ("tissue.toml",), "out" if cli else None))
+        files = _beside_scenario("tissue", "file", "tissue.toml", tissue)
+        cases.append(_case("tissue", what, files, "tissue.toml", cli))
     return cases
 
 
@@ -182,8 +190,7 @@ def table_cases(rng: random.Random, n: int) -> list[Case]:
                                               "column": "acc_x_m_s2", "unit": "deg",
                                               "axis": [0.0, 1.0, 0.0]}
         files = {"pulse.csv": table, "scenario.toml": to_toml(scen)}
-        cases.append(Case("table", what, _write_and_run(files, "scenario.toml", cli),
-                          ("pulse.csv",), "out" if cli else None))
+        cases.append(_case("table", what, files, "pulse.csv", cli))
     return cases
 
 
@@ -236,11 +243,8 @@ def urdf_cases(rng: random.Random, n: int) -> list[Case]:
             parts[i] = val
             urdf = text[: m.start(2)] + " ".join(parts) + text[m.end(2):]
             what = f"{m.group(1)} near byte {m.start()} -> {val!r}"
-        scen = base_scenario()
-        scen["model"]["urdf"] = "model.urdf"
-        files = {"model.urdf": urdf, "scenario.toml": to_toml(scen)}
-        cases.append(Case("urdf", what, _write_and_run(files, "scenario.toml", cli),
-                          ("model.urdf",), "out" if cli else None))
+        files = _beside_scenario("model", "urdf", "model.urdf", urdf)
+        cases.append(_case("urdf", what, files, "model.urdf", cli))
     return cases
 
 

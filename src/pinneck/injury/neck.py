@@ -42,63 +42,90 @@ class ModePeak:
     time_s: float
 
 
-@dataclass(frozen=True)
-class NijIntercepts:
-    """Critical intercepts of Nij = Fz/Fzc + My/Myc.
+@dataclass(frozen=True, kw_only=True)
+class MomentIntercepts:
+    """What Nij's and Nkm's intercepts share: the flexion-extension moment and the source.
+
+    Attributes:
+        flexion_nm: Critical moment in flexion [N·m].
+        extension_nm: Critical moment in extension [N·m] (magnitude).
+        source: Citation.
+    """
+
+    flexion_nm: float
+    extension_nm: float
+    source: str
+
+    def force_limits(self) -> tuple[float, float]:
+        """The critical force for a positive and a negative force [N]."""
+        raise NotImplementedError
+
+    def limits(self) -> tuple[float, float, float, float]:
+        """(force positive, force negative, flexion, extension) intercepts [N, N, N·m, N·m]."""
+        return (*self.force_limits(), self.flexion_nm, self.extension_nm)
+
+
+@dataclass(frozen=True, kw_only=True)
+class NijIntercepts(MomentIntercepts):
+    """Critical intercepts of Nij = Fz/Fzc + My/Myc (and those of :class:`MomentIntercepts`).
 
     Attributes:
         tension_n: Fzc in tension [N].
         compression_n: Fzc in compression [N] (magnitude).
-        flexion_nm: Myc in flexion [N·m].
-        extension_nm: Myc in extension [N·m] (magnitude).
-        source: Citation.
     """
 
     tension_n: float
     compression_n: float
-    flexion_nm: float
-    extension_nm: float
-    source: str
+
+    def force_limits(self) -> tuple[float, float]:
+        """Tension, compression [N]."""
+        return self.tension_n, self.compression_n
 
 
 _CFR = "49 CFR 571.208 (FMVSS 208)"
+
+
+def _nij(tension_n: float, compression_n: float, flexion_nm: float, extension_nm: float,
+         source: str) -> NijIntercepts:
+    return NijIntercepts(tension_n=tension_n, compression_n=compression_n,
+                         flexion_nm=flexion_nm, extension_nm=extension_nm, source=source)
+
+
 #: Nij intercepts by occupant size. All but ``95th_male`` are the FMVSS 208 values; the
 #: 95th-percentile male is not an FMVSS 208 occupant, its intercepts are those NHTSA scaled for
 #: it (Eppinger et al. 2000, Supplement: Development of Improved Injury Criteria II).
 NIJ_INTERCEPTS: dict[str, NijIntercepts] = {
-    "50th_male": NijIntercepts(6806.0, 6160.0, 310.0, 135.0,
-                               f"{_CFR} S6.6(a), Hybrid III 50th percentile male"),
-    "5th_female": NijIntercepts(4287.0, 3880.0, 155.0, 67.0,
-                                f"{_CFR} S15.3.6, Hybrid III 5th percentile female"),
-    "95th_male": NijIntercepts(8216.0, 7440.0, 415.0, 179.0,
-                               "Eppinger et al. (2000), NHTSA, Hybrid III 95th percentile male"),
-    "6yo": NijIntercepts(2800.0, 2800.0, 93.0, 37.0, f"{_CFR} S23.5, Hybrid III 6-year-old"),
-    "3yo": NijIntercepts(2120.0, 2120.0, 68.0, 27.0, f"{_CFR} S21.5, Hybrid III 3-year-old"),
-    "12mo": NijIntercepts(1460.0, 1460.0, 43.0, 17.0, f"{_CFR} S19.4, CRABI 12-month-old"),
+    "50th_male": _nij(6806.0, 6160.0, 310.0, 135.0,
+                      f"{_CFR} S6.6(a), Hybrid III 50th percentile male"),
+    "5th_female": _nij(4287.0, 3880.0, 155.0, 67.0,
+                       f"{_CFR} S15.3.6, Hybrid III 5th percentile female"),
+    "95th_male": _nij(8216.0, 7440.0, 415.0, 179.0,
+                      "Eppinger et al. (2000), NHTSA, Hybrid III 95th percentile male"),
+    "6yo": _nij(2800.0, 2800.0, 93.0, 37.0, f"{_CFR} S23.5, Hybrid III 6-year-old"),
+    "3yo": _nij(2120.0, 2120.0, 68.0, 27.0, f"{_CFR} S21.5, Hybrid III 3-year-old"),
+    "12mo": _nij(1460.0, 1460.0, 43.0, 17.0, f"{_CFR} S19.4, CRABI 12-month-old"),
 }
 
 
-@dataclass(frozen=True)
-class NkmIntercepts:
-    """Critical intercepts of Nkm = Fx/Fint + My/Mint.
+@dataclass(frozen=True, kw_only=True)
+class NkmIntercepts(MomentIntercepts):
+    """Critical intercepts of Nkm = Fx/Fint + My/Mint (and those of :class:`MomentIntercepts`).
 
     Attributes:
         shear_n: Fint for anterior and posterior shear [N].
-        flexion_nm: Mint in flexion [N·m].
-        extension_nm: Mint in extension [N·m] (magnitude).
-        source: Citation.
     """
 
     shear_n: float
-    flexion_nm: float
-    extension_nm: float
-    source: str
+
+    def force_limits(self) -> tuple[float, float]:
+        """Anterior, posterior shear [N] (the same)."""
+        return self.shear_n, self.shear_n
 
 
 #: Nkm intercepts of Schmitt et al. (2001): shear from the Hybrid III/Mertz shear data, the
 #: moments are Mertz & Patrick's (1971) 65 ft·lbf flexion and 35 ft·lbf extension limits.
 NKM_INTERCEPTS = NkmIntercepts(
-    845.0, 88.1, 47.5,
+    shear_n=845.0, flexion_nm=88.1, extension_nm=47.5, source=
     "Schmitt K-U, Muser MH, Walz FH, Niederer PF: Nkm - a proposal for a neck protection "
     "criterion for low-speed rear-end impacts (IRCOBI 2001; Traffic Inj Prev 3:117-126, 2002)",
 )
@@ -183,8 +210,7 @@ def nij(
         intercepts = NIJ_INTERCEPTS[size]
     c = intercepts
     names = {(True, True): "NTF", (True, False): "NTE", (False, True): "NCF", (False, False): "NCE"}
-    return _four_modes(time_s, fz_n, my_nm, ("fz_n", "my_nm"),
-                       (c.tension_n, c.compression_n, c.flexion_nm, c.extension_nm), names, c)
+    return _four_modes(time_s, fz_n, my_nm, ("fz_n", "my_nm"), names, c)
 
 
 def nkm(
@@ -210,19 +236,13 @@ def nkm(
     """
     c = intercepts
     names = {(True, True): "Nfa", (False, True): "Nfp", (True, False): "Nea", (False, False): "Nep"}
-    return _four_modes(time_s, fx_n, my_nm, ("fx_n", "my_nm"),
-                       (c.shear_n, c.shear_n, c.flexion_nm, c.extension_nm), names, c)
+    return _four_modes(time_s, fx_n, my_nm, ("fx_n", "my_nm"), names, c)
 
 
 def nic(
-    time_s: ArrayLike,
-    t1_acc_x: ArrayLike,
-    oc_acc_x: ArrayLike,
-    *,
-    t1_vel_x: ArrayLike | None = None,
-    oc_vel_x: ArrayLike | None = None,
-    window_s: float = 0.150,
-    onset_speed: float = 0.01,
+    time_s: ArrayLike, t1_acc_x: ArrayLike, oc_acc_x: ArrayLike, *,
+    t1_vel_x: ArrayLike | None = None, oc_vel_x: ArrayLike | None = None,
+    window_s: float = 0.150, onset_speed: float = 0.01,
 ) -> NICResult:
     """Compute the Neck Injury Criterion of Boström et al. (1996).
 
@@ -273,15 +293,15 @@ def _four_modes(
     force: ArrayLike,
     moment: ArrayLike,
     names_in: tuple[str, str],
-    limits: tuple[float, float, float, float],
     names: dict[tuple[bool, bool], str],
     intercepts: NijIntercepts | NkmIntercepts,
 ) -> FourModeResult:
     """Evaluate ``|F|/F_c + |M|/M_c`` with sign-dependent intercepts, split into four modes.
 
-    ``limits`` are (force positive, force negative, moment positive, moment negative) and
-    ``names`` maps (force >= 0, moment >= 0) to the mode name.
+    The intercepts' :meth:`~MomentIntercepts.limits` are (force positive, force negative,
+    moment positive, moment negative); ``names`` maps (force >= 0, moment >= 0) to the mode.
     """
+    limits = intercepts.limits()
     labels = ("force positive", "force negative", "moment positive", "moment negative")
     for label, limit in zip(labels, limits, strict=True):
         if not (np.isfinite(limit) and limit > 0):

@@ -79,19 +79,6 @@ class Tolerance:
 
 
 @dataclass(frozen=True)
-class ToleranceTable:
-    """A validated tolerance table.
-
-    Attributes:
-        entries: One entry per (joint, component).
-        source: File the table was read from.
-    """
-
-    entries: tuple[Tolerance, ...]
-    source: str
-
-
-@dataclass(frozen=True)
 class LoadMargin:
     """Peak of one load component in one direction compared with its tolerance.
 
@@ -118,6 +105,19 @@ class LoadMargin:
     time_s: float | None = None
     margin: float | None = None
     status: str = "computed"
+
+
+@dataclass(frozen=True)
+class ToleranceTable:
+    """A validated tolerance table.
+
+    Attributes:
+        entries: One entry per (joint, component).
+        source: File the table was read from.
+    """
+
+    entries: tuple[Tolerance, ...]
+    source: str
 
 
 def load_tolerances(path: str | Path | None = None) -> ToleranceTable:

@@ -14,27 +14,27 @@ import numpy as np
 from numpy.typing import NDArray
 
 #: Time step the ratings are computed on [s] (10 kHz).
-DT: float = 1.0e-4
+DT = 1.0e-4
 #: Inner corridor half-width, as a fraction of the largest absolute reference value [-].
-A0: float = 0.05
+A0 = 0.05
 #: Outer corridor half-width, as a fraction of the largest absolute reference value [-].
-B0: float = 0.5
+B0 = 0.5
 #: Exponent of the corridor score between the corridors [-].
-KZ: int = 2
+KZ = 2
 #: Largest time shift searched, as a fraction of the number of samples [-].
-EPS_P: float = 0.2
+EPS_P = 0.2
 #: Exponent of the phase score [-].
-KP: int = 1
+KP = 1
 #: Magnitude error at which the magnitude score reaches 0 [-].
-EPS_MAG: float = 0.5
+EPS_MAG = 0.5
 #: Exponent of the magnitude score [-].
-KM: int = 1
+KM = 1
 #: Slope error at which the slope score reaches 0 [-].
-EPS_SLOPE: float = 2.0
+EPS_SLOPE = 2.0
 #: Exponent of the slope score [-].
-KS: int = 1
+KS = 1
 #: Half-width of the Sakoe-Chiba band of the magnitude DTW, as a fraction of the samples [-].
-DTW_BAND: float = 0.1
+DTW_BAND = 0.1
 #: Correlations closer than this to the best one are ties [-].
 _RHO_TIE = 1.0e-12
 #: A segment whose standard deviation is below this fraction of the curve's largest

@@ -22,7 +22,7 @@ import io
 import os
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib.resources import files
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -103,7 +103,11 @@ _NBDL_BY_NAME: Mapping[str, NbdlChannel] = MappingProxyType({c.name: c for c in 
 _NBDL_FILE = re.compile(r"^subject-(?P<id>.+)\.csv$")
 
 
-@dataclass(frozen=True, eq=False)
+#: A channel's samples, one a time step (read-only).
+Samples = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False, repr=False)
 class NbdlTest:
     """One NBDL sled test, in SI units.
 
@@ -129,18 +133,22 @@ class NbdlTest:
 
     subject: str
     source: str
-    time_s: NDArray[np.float64] = field(repr=False)
-    t1_acc_x: NDArray[np.float64] = field(repr=False)
-    t1_acc_z: NDArray[np.float64] = field(repr=False)
-    t1_disp_x: NDArray[np.float64] = field(repr=False)
-    t1_disp_z: NDArray[np.float64] = field(repr=False)
-    t1_rot_y: NDArray[np.float64] = field(repr=False)
-    head_acc_x: NDArray[np.float64] = field(repr=False)
-    head_acc_z: NDArray[np.float64] = field(repr=False)
-    head_disp_x: NDArray[np.float64] = field(repr=False)
-    head_disp_z: NDArray[np.float64] = field(repr=False)
-    head_rot_y: NDArray[np.float64] = field(repr=False)
-    head_alpha_y: NDArray[np.float64] = field(repr=False)
+    time_s: Samples
+    t1_acc_x: Samples
+    t1_acc_z: Samples
+    t1_disp_x: Samples
+    t1_disp_z: Samples
+    t1_rot_y: Samples
+    head_acc_x: Samples
+    head_acc_z: Samples
+    head_disp_x: Samples
+    head_disp_z: Samples
+    head_rot_y: Samples
+    head_alpha_y: Samples
+
+    def __repr__(self) -> str:
+        """The test without its arrays: ``NbdlTest(subject='1635', source=...)``."""
+        return f"NbdlTest(subject={self.subject!r}, source={self.source!r})"
 
     @property
     def dt_s(self) -> float:
