@@ -288,6 +288,8 @@ def write_bundled(directory: Path) -> list[Path]:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    here = Path(__file__).resolve().parent / "data" / "urdf"
+    import pinneck
+
+    here = Path(pinneck.__file__).resolve().parent / "data" / "urdf"  # wherever this module is
     for p in write_bundled(here):
         print(p)
