@@ -132,7 +132,8 @@ def compute_channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[s
             rel0 = rel.copy()
         put("head_rel_torso.rot", i, pin.log3(rel @ rel0.T))
         if system.muscles is not None:
-            put("muscles.moment", i, system.muscles.moment(torso.q, torso.v, qn, vn))
+            put("muscles.moment", i, system.muscles.moment(torso.q, torso.v, qn, vn)
+                * (1.0 if system.activation is None else system.activation(ti)))
         if i == 0:  # registered here for the column order; filled after the loop
             for c in neck.connections:
                 put(f"{c.name}.q", i, np.zeros(6), COMPONENTS)

@@ -50,7 +50,9 @@ KNOWN_ATTRIBUTES = frozenset({
     "nfev", "_limits", "_names", "_torso_values", "_t_torso", "_motion_of_cache", "_stop",
     "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift"})
 #: Attributes of a NeckSystem that switch a feature the core does not have on when not None.
-OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.contact) are not compiled"}
+OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.contact) are not compiled",
+                 "activation": "muscle activation with a reflex delay (pinneck.activation) "
+                               "is not compiled"}
 #: Fields of IntegrationOptions the core knows.
 KNOWN_OPTIONS = frozenset({"t_end", "rtol", "atol", "method", "dt_out", "max_step",
                            "translation_limit", "rotation_limit", "max_t_end", "max_samples",

@@ -23,6 +23,10 @@ coordinates is J_w^T M, with J_w the head's angular Jacobian with respect to the
 torso's motion is prescribed, so the torso's share does nothing). Joint loads from inverse
 dynamics include it, as a load cell's section force includes the muscles it cuts.
 
+With a ``[muscles.activation]`` table the moment is multiplied by an activation a(t) that
+rises after a reflex delay with the pulse (:mod:`pinneck.activation`; the run's
+:class:`pinneck.simulate.NeckSystem` applies it, as ``NeckSystem.activation``).
+
 The muscles are part of a tissue set (``[muscles]`` in its TOML file, see ``docs/tissue.md``);
 isolated-segment tests (Panjabi) have none.
 """
@@ -37,13 +41,14 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from pinneck.activation import ActivationParams, activation_from_dict
 from pinneck.checks.physical import check_muscle_value
 from pinneck.exceptions import InputError
 
 #: World axes a muscle set may act about.
 AXES: tuple[str, ...] = ("x", "y", "z")
 #: Keys of a ``[muscles]`` table.
-KEYS: tuple[str, ...] = ("kp", "kd", "max_moment", "axes", "source")
+KEYS: tuple[str, ...] = ("kp", "kd", "max_moment", "axes", "source", "activation")
 _UNITS = {"kp": "N·m/rad", "kd": "N·m·s/rad", "max_moment": "N·m"}
 
 
@@ -57,6 +62,8 @@ class MuscleParams:
         max_moment: Strength: the largest moment the muscles give [N·m] (> 0).
         axes: World axes they act about (``"y"``: flexion-extension).
         source: Where the numbers come from.
+        activation: Reflex activation (:mod:`pinneck.activation`): the moment is multiplied
+            by a(t); None: always fully active (a = 1).
     """
 
     kp: float
@@ -64,6 +71,7 @@ class MuscleParams:
     max_moment: float
     axes: tuple[str, ...] = ("y",)
     source: str = ""
+    activation: ActivationParams | None = None
 
     def to_toml(self) -> list[str]:
         """Lines of the ``[muscles]`` table."""
@@ -71,7 +79,8 @@ class MuscleParams:
         src = self.source.replace("\\", "\\\\").replace('"', '\\"')
         return ["[muscles]", f"kp = {self.kp!r}  # N·m/rad", f"kd = {self.kd!r}  # N·m·s/rad",
                 f"max_moment = {self.max_moment!r}  # N·m", f"axes = [{axes}]",
-                f'source = "{src}"', ""]
+                f'source = "{src}"', "",
+                *(self.activation.to_toml() if self.activation is not None else [])]
 
 
 def muscles_from_dict(table: Any, source: str) -> MuscleParams:
@@ -105,7 +114,10 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
     src = table.get("source", "")
     if not isinstance(src, str):
         raise InputError(source, "muscles.source", src, "a string")
-    return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src)
+    act = (activation_from_dict(table["activation"], source) if "activation" in table
+           else None)
+    return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src,
+                        act)
 
 
 class MuscleForces:

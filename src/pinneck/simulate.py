@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from pinneck import core, cvode
+from pinneck.activation import Activation
 from pinneck.channels import compute_channels, criteria_channels
 from pinneck.checks.run import RunBudget, check_simulate_args
 from pinneck.checks.values import float_array
@@ -72,6 +73,10 @@ class NeckSystem:
         self.muscles = (MuscleForces(self.dynamics.model, neck.body("head").frame_id,
                                      motion.state(0.0).q, tissue.muscles, neck_q0=self.q0)
                         if muscles and tissue.muscles is not None else None)
+        #: Reflex activation a(t) of the muscles (pinneck.activation), None: always 1.
+        self.activation = (Activation(motion, tissue.muscles.activation)
+                           if self.muscles is not None and tissue.muscles is not None
+                           and tissue.muscles.activation is not None else None)
         self.nfev = 0
         self._limits = np.array([
             self._limit_of(k) for c in neck.connections for k in c.components])
@@ -118,14 +123,16 @@ class NeckSystem:
         if self.muscles is None:
             return np.zeros(self.n)
         torso = self.motion.state(t)
-        return self.muscles.forces(torso.q, torso.v, qn, vn)
+        out = self.muscles.forces(torso.q, torso.v, qn, vn)
+        return out if self.activation is None else self.activation(t) * out
 
     def muscle_moment(self, t: float, qn: np.ndarray, vn: np.ndarray) -> np.ndarray:
         """Muscle moment on the head, world frame, shape (3,) [N·m] (zero if none)."""
         if self.muscles is None:
             return np.zeros(3)
         torso = self.motion.state(t)
-        return self.muscles.moment(torso.q, torso.v, qn, vn)
+        out = self.muscles.moment(torso.q, torso.v, qn, vn)
+        return out if self.activation is None else self.activation(t) * out
 
     def accelerations(self, t: float, qn: np.ndarray, vn: np.ndarray,
                       extra: np.ndarray | None = None) -> np.ndarray:
@@ -162,7 +169,8 @@ class NeckSystem:
             stop = self._stop_law()
         tau = stop(y if self._shift is None else y - self._shift, out=self._tau)
         if self.muscles is not None:
-            tau += self.muscles.forces(*self._torso_qv, y[:n], y[n:])
+            mus = self.muscles.forces(*self._torso_qv, y[:n], y[n:])
+            tau += mus if self.activation is None else self.activation(t) * mus
         out = np.empty(2 * n)
         out[:n] = y[n:]
         out[n:] = self.dynamics.fast_accelerations(self._torso_values, y[:n], y[n:], tau)
@@ -181,6 +189,9 @@ class NeckSystem:
         tau = self.tissue_forces(qn, vn)
         if self.muscles is not None:
             tm, dmq, dmv = self.muscles.derivatives(torso.q, torso.v, qn, vn)
+            if self.activation is not None:
+                act = self.activation(t)
+                tm, dmq, dmv = act * tm, act * dmq, act * dmv
             tau = tau + tm
             dfq, dfv = np.diag(dfq) + dmq, np.diag(dfv) + dmv
         an = self.dynamics.accelerations(torso, qn, vn, tau)

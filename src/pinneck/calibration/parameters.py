@@ -42,24 +42,46 @@ class Parameter:
 #: 63-72 deg, docs/validation.md "Why the 8 g head turned too little"); run 18 adds
 #: upper_ext, started at 0.8 (a probe: Nightingale's OC-C2 extension inside at 4 of 7 moments
 #: with Panjabi's C0-C1 and C1-C2 within 20 %). Run 19 starts at the same point with run 18's
-#: upper_ext (0.7823), with the Kang side ax read as the lateral head acceleration.
+#: upper_ext (0.7823), with the Kang side ax read as the lateral head acceleration. Run 20
+#: (the reflex activation, the lateral parameters) starts at run 19's best, with muscle_max
+#: 33 N·m, muscle_tone 0.5, muscle_aref 150 m/s² (probes on 1635, 1637, 1590, 1595: the 15 g
+#: peaks inside or near the range, the 8 g ones as run 19's), rx_stiffen 3 and shear_y_k1
+#: 8e6 N/m² (probes on Kang side: kinematics 0.86, base loads 0.67; the assumed 2e8: 0.68
+#: and 0.52).
 DYNAMIC: tuple[Parameter, ...] = (
-    Parameter("ry_k0", 0.05, 40.0, 0.8042, True, "N·m/rad", "ry stiffness inside the range"),
-    Parameter("ry_c0", 0.5, 150.0, 5.528, True, "N·m·s/rad", "ry damping inside the range"),
-    Parameter("ry_c1", 1.0, 5000.0, 844.4, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
-    Parameter("ry_stiffen", 0.5, 30.0, 6.722, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
-    Parameter("t1_scale", 0.2, 10.0, 6.374, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
-    Parameter("upper_k0", 0.05, 40.0, 0.9133, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
-    Parameter("upper_c0", 0.5, 150.0, 2.062, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
-    Parameter("muscle_kp", 10.0, 5000.0, 149.6, True, "N·m/rad", "muscles: head-in-space gain"),
-    Parameter("muscle_kd", 0.5, 100.0, 13.0, True, "N·m·s/rad", "muscles: head rate gain"),
-    Parameter("muscle_max", 5.0, 100.0, 20.0, True, "N·m", "muscles: strength"),
-    Parameter("shear_k1", 1.0e6, 1.0e9, 4.0e7, True, "N/m²",
+    Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
+    Parameter("ry_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad", "ry damping inside the range"),
+    Parameter("ry_c1", 1.0, 5000.0, 1362.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
+    Parameter("ry_stiffen", 0.5, 30.0, 8.460, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
+    Parameter("t1_scale", 0.2, 10.0, 7.846, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
+    Parameter("upper_k0", 0.05, 40.0, 1.329, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 2.841, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("muscle_kp", 10.0, 5000.0, 118.5, True, "N·m/rad", "muscles: head-in-space gain"),
+    Parameter("muscle_kd", 0.5, 100.0, 12.81, True, "N·m·s/rad", "muscles: head rate gain"),
+    Parameter("muscle_max", 5.0, 100.0, 33.0, True, "N·m",
+              "muscles: strength at full activation"),
+    Parameter("shear_k1", 1.0e6, 1.0e9, 5.896e7, True, "N/m²",
               "x (antero-posterior) shear stiffening beyond ±1 mm, every joint"),
-    Parameter("upper_ext", 0.75, 1.0, 0.7823, False, "-",
+    Parameter("upper_ext", 0.75, 1.0, 0.7791, False, "-",
               "C0-C1 and C1-C2 extension stop (xmin) x this: Panjabi's upper-cervical "
               "extension is 1.7 x Nightingale's OC-C2 at -1 N·m"),
+    Parameter("muscle_tone", 0.05, 1.0, 0.5, True, "-",
+              "muscles: activation before the reflex (pinneck.activation)"),
+    Parameter("muscle_aref", 5.0, 500.0, 100.0, True, "m/s²",
+              "muscles: pulse acceleration exciting the reflex to tanh(1) of its range"),
+    Parameter("rx_stiffen", 0.5, 30.0, 3.0, True, "-",
+              "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
+    Parameter("shear_y_k1", 1.0e6, 1.0e9, 8.0e6, True, "N/m²",
+              "y (lateral) shear stiffening beyond ±1 mm, every joint"),
 )
+#: Reflex latency of the neck muscles after the sled's onset [s] (not fitted).
+REFLEX_DELAY_S = 0.07
+#: Excitation-activation time constant [s] (not fitted).
+ACTIVATION_TIME_S = 0.02
+ACTIVATION_SOURCE = ("delay 70 ms: neck-muscle EMG onset 60-80 ms after the sled's onset in "
+                     "volunteers (Siegmund et al. 2003, Spine 28(7):671-679); time constant "
+                     "20 ms, between the 10 ms activation and 40 ms deactivation times of "
+                     "Zajac 1989 (Crit Rev Biomed Eng 17:359-411); pinneck.activation")
 #: The upper cervical joints (C0-C1, C1-C2: no disc), with their own k0 and c0 in ry.
 UPPER: tuple[str, ...] = ("c1_head", "c2_c1")
 
@@ -106,10 +128,18 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         k0 = x["upper_k0"] if upper else x["ry_k0"]
         if upper:  # the extension stop moved in (upper_ext < 1: a stiffer extension)
             fit = dict(fit, xmin=fit["xmin"] * x.get("upper_ext", 1.0))
-        vals = stiffen(fit, x["ry_stiffen"], k0) if comp == "ry" else dict(fit)
-        note = (f"; k1 x ry_stiffen = {x['ry_stiffen']:.4g} with the stops moved to keep the "
-                f"±1 N·m rotations ({fit_note})" if comp == "ry" else
-                "; c0, c1 as ry (assumed, lateral/axial damping not measured)")
+        if comp == "ry":
+            vals = stiffen(fit, x["ry_stiffen"], k0)
+            note = (f"; k1 x ry_stiffen = {x['ry_stiffen']:.4g} with the stops moved to keep "
+                    f"the ±1 N·m rotations ({fit_note})")
+        elif comp == "rx" and "rx_stiffen" in x:
+            vals = stiffen(fit, x["rx_stiffen"])
+            note = (f"; k1 x rx_stiffen = {x['rx_stiffen']:.4g} with the stops moved to keep "
+                    f"the ±1 N·m rotations ({fit_note}); c0, c1 as ry (assumed, lateral "
+                    "damping not measured)")
+        else:
+            vals = dict(fit)
+            note = "; c0, c1 as ry (assumed, lateral/axial damping not measured)"
         own = {"c0": x["upper_c0"], "source": src + note + f"; k0, c0 {fit_note} (upper_k0, "
                f"upper_c0: upper cervical spine); xmin of the Panjabi fit x upper_ext = "
                f"{x.get('upper_ext', 1.0):.4g} ({fit_note}); c1 {fit_note} (ry_c1)"
@@ -127,6 +157,12 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     joints["head_jaw"] = {"ry": _jaw_entry()}
     defaults = {c: dict(v) for c, v in TRANSLATIONS.items()}
     defaults["x"]["k1"] = x["shear_k1"]
+    if "shear_y_k1" in x:
+        defaults["y"]["k1"] = x["shear_y_k1"]
+        defaults["y"]["source"] = (
+            "Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
+            "lateral shear stiffness of order 35 N/mm (k0); k1, the stiffening beyond ±1 mm "
+            f"(not measured), {fit_note} (shear_y_k1)")
     defaults["x"]["source"] = (
         "Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
         "antero-posterior shear stiffness of order 60 N/mm (k0); k1, the stiffening beyond "
@@ -136,6 +172,12 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     muscles = {"kp": x["muscle_kp"], "kd": x["muscle_kd"], "max_moment": x["muscle_max"],
                "axes": ["y"], "source": f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, "
                "muscle_max); flexion-extension only (the NBDL tests load no other axis)"}
+    if "muscle_tone" in x:
+        muscles["activation"] = {
+            "tone": x["muscle_tone"], "reference_acceleration": x["muscle_aref"],
+            "delay": REFLEX_DELAY_S, "time_constant": ACTIVATION_TIME_S,
+            "source": f"tone, reference_acceleration {fit_note} (muscle_tone, muscle_aref); "
+                      + ACTIVATION_SOURCE}
     data: dict[str, Any] = {"tissue": head, "muscles": muscles, "defaults": defaults,
                             "joints": joints}
     if provenance:

@@ -17,6 +17,7 @@ from pinneck.calibration.parameters import (
     tissue_dict,
     to_unit,
 )
+from pinneck.exceptions import InputError
 from pinneck.panjabi import panjabi_residuals
 from pinneck.tissue import TissueSet, Unloading, tissue_from_dict
 
@@ -135,7 +136,8 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
               seed: int = 0, budget: int = 60, unloading: Unloading | str = Unloading.ELASTIC,
               progress: bool = True, start: Mapping[str, float] | None = None,
               initial: int | None = None, thresholds: Mapping[str, float] | None = None,
-              method: str | None = None, cases: Sequence[str] = ()) -> CalibrationResult:
+              method: str | None = None, cases: Sequence[str] = (),
+              free: Sequence[str] | None = None) -> CalibrationResult:
     """Fit the dynamic parameters (:data:`DYNAMIC`) to NBDL subjects, seeded and reproducible.
 
     Method: ``initial`` points of a seeded Latin hypercube in the (log-)scaled box, plus the
@@ -147,6 +149,10 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     about twice as fast where scikit-sundae is installed, and gives slightly different
     ratings, so a fit is reproducible only with the same method). ``cases``: validation case
     files fitted at once with the subjects (:func:`evaluate`); ``subjects`` may then be empty.
+    ``free``: names of the parameters searched (default all); the others stay at their start.
+
+    Raises:
+        InputError: A name in ``free`` is not a parameter of :data:`DYNAMIC`.
     """
     import time
     from datetime import UTC, datetime
@@ -169,11 +175,17 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     history: list[Evaluation] = []
     bar = tqdm(total=budget, desc="calibrate", unit="eval", disable=not progress, leave=False)
     x_start = dict(start or start_point())
+    names = [p.name for p in DYNAMIC]
+    for f in free or ():
+        if f not in names:
+            raise InputError("--free", None, f, "parameters among " + ", ".join(names))
+    searched = [p for p in DYNAMIC if free is None or p.name in free]
 
     def cost_of(u: np.ndarray) -> float:
         if len(history) >= budget:
             return history[-1].cost + 1e9  # budget spent: refuse further moves
-        x = {p.name: from_unit(p, float(v)) for p, v in zip(DYNAMIC, u, strict=True)}
+        x = dict(x_start)
+        x.update({p.name: from_unit(p, float(v)) for p, v in zip(searched, u, strict=True)})
         _, ev = evaluate(x, tests, channels, model, unloading=unloading, panjabi=panjabi,
                          thresholds=thresholds, method=method, cases=case_list)
         history.append(ev)
@@ -183,8 +195,8 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
         return ev.cost
 
     n_init = max(1, min(budget // 4, 6) if initial is None else initial)
-    points = [np.array([to_unit(p, x_start[p.name]) for p in DYNAMIC])]
-    points += list(qmc.LatinHypercube(d=len(DYNAMIC), seed=seed).random(n_init - 1))
+    points = [np.array([to_unit(p, x_start[p.name]) for p in searched])]
+    points += list(qmc.LatinHypercube(d=len(searched), seed=seed).random(n_init - 1))
     scores = [cost_of(u) for u in points[:budget]]
     u_best = points[int(np.argmin(scores))]
     if len(history) < budget:
@@ -216,7 +228,9 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
                         f"outside the subjects' range / {PEAK_SCALE_DEG:g} deg)^2 per subject"
                         if thresholds else ""),
         "method": f"seeded Latin hypercube ({n_init} points incl. start) + Nelder-Mead, "
-                  f"seed {seed}, budget {budget} evaluations",
+                  f"seed {seed}, budget {budget} evaluations"
+                  + ("" if free is None else ", free: " + ", ".join(p.name for p in searched)
+                     + " (the others at their start values)"),
         "drive": f"T1 ax, az (lab frame assumed, CFC {T1_CFC:g}) and T1 rotation about Y",
         "integration": method or str(NBDL_OPTIONS["method"]),
         "parameters": {k: float(v) for k, v in best.x.items()},

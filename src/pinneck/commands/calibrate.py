@@ -58,6 +58,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    f"{NBDL_OPTIONS['method']}; CVODE needs scikit-sundae)")
     p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default="elastic",
                    help="unloading branch of the stops during the fit (default elastic)")
+    p.add_argument("--free", nargs="+", default=None, metavar="PARAMETER",
+                   help="fit only these parameters, the others held at their start values "
+                   "(default: all)")
     p.add_argument("--name", default=None, help="tissue set name (default: the file stem)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=_run)
@@ -90,7 +93,7 @@ def _run(args: argparse.Namespace) -> int:
     result = calibrate(list(args.subjects), tuple(args.channels), panjabi=args.panjabi,
                        cases=[str(c) for c in args.cases], initial=args.initial,
                        seed=args.seed, budget=args.budget, unloading=args.unloading,
-                       progress=not args.quiet, method=args.method,
+                       progress=not args.quiet, method=args.method, free=args.free,
                        thresholds={c: v for c, v in ACCEPTANCE.items() if c in args.channels}
                        if args.acceptance else None)
     name = args.name or args.out.stem

@@ -131,7 +131,7 @@ class ContactModel:
             zero = np.zeros(self.n)
             self._seat_preload = seat_terms(
                 self.model, self.data, self.seat, still, rest[1], zero, zero,
-                np.concatenate([np.zeros(6), self._passive(still, zero, zero)]))[0]
+                np.concatenate([np.zeros(6), self._passive(still, zero, zero, 0.0)]))[0]
 
     # -- kinematics ---------------------------------------------------------------------
     def _sled(self, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -247,7 +247,7 @@ class ContactModel:
         sys = self.system
         qn, vn, z = y[:n], y[n:2 * n], y[2 * n:]
         torso, s_vec = self.torso(t, z)
-        tau = self._passive(torso, qn, vn)
+        tau = self._passive(torso, qn, vn, t)
         tau_c, states = self.evaluate(t, torso, qn, vn, z)
         dz = np.zeros(self.m)
         for i, st in enumerate(states):
@@ -261,12 +261,14 @@ class ContactModel:
         an = sys.dynamics.accelerations(torso, qn, vn, tau + tau_c)
         return np.concatenate([vn, an, dz])
 
-    def _passive(self, torso: TorsoState, qn: np.ndarray, vn: np.ndarray) -> np.ndarray:
-        """Tissue, preload and muscle forces for this torso state, shape (n,)."""
+    def _passive(self, torso: TorsoState, qn: np.ndarray, vn: np.ndarray,
+                 t: float) -> np.ndarray:
+        """Tissue, preload and muscle forces for this torso state at t [s], shape (n,)."""
         sys = self.system
         tau = sys.tissue_forces(qn, vn)
         if sys.muscles is not None:
-            tau = tau + sys.muscles.forces(torso.q, torso.v, qn, vn)
+            act = 1.0 if sys.activation is None else sys.activation(t)
+            tau = tau + act * sys.muscles.forces(torso.q, torso.v, qn, vn)
         return tau
 
     def torso_state(self, t: float, y: np.ndarray) -> TorsoState:
@@ -293,7 +295,8 @@ class ContactModel:
         tau = sys.tissue_forces(qn, vn)
         if sys.muscles is not None:
             tm, dmq, dmv = sys.muscles.derivatives(torso.q, torso.v, qn, vn)
-            tau, dfq, dfv = tau + tm, dfq + dmq, dfv + dmv
+            act = 1.0 if sys.activation is None else sys.activation(t)
+            tau, dfq, dfv = tau + act * tm, dfq + act * dmq, dfv + act * dmv
         tau_c, states = self.evaluate(t, torso, qn, vn, z)
         if any(st.fn > 0.0 for st in states):
             cq, cv = self._contact_derivatives(t, torso, qn, vn, z, tau_c)
