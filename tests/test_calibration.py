@@ -161,3 +161,28 @@ def test_calibration_over_cases_records_them(tmp_path) -> None:
     assert set(ratings) == {f"{s} {d}" for s in ("OC-C2", "C4-C5", "C6-C7")
                             for d in ("flex", "ext")}
     assert all(0.0 <= v <= 1.0 for v in ratings.values())
+
+
+def test_free_parameters_alone_move(tmp_path) -> None:
+    """--free: only the named parameters are searched, the others stay at their start values
+    (the Nightingale case alone: quasi-static, no run); a name that is no parameter is refused
+    with the list of parameters."""
+    from importlib.resources import files
+
+    case = str(files("pinneck") / "data" / "cases" / "nightingale2007_segments.toml")
+    out = tmp_path / "fit.toml"
+    args = _parser().parse_args(["calibrate", "--cases", case, "--out", str(out),
+                                 "--budget", "3", "--initial", "1", "--free", "ry_stiffen",
+                                 "-q"])
+    assert args.func(args) == 0
+    prov = tomllib.loads(out.read_text())["provenance"]
+    start = start_point()
+    moved = {k for k, v in prov["parameters"].items() if v != start[k]}
+    assert moved <= {"ry_stiffen"}
+    assert "free: ry_stiffen" in prov["method"]
+    args = _parser().parse_args(["calibrate", "--cases", case, "--out", str(out),
+                                 "--free", "stiffness", "-q"])
+    with pytest.raises(InputError) as err:
+        args.func(args)
+    assert err.value.source == "--free" and err.value.value == "stiffness"
+    assert "ry_stiffen" in str(err.value)
