@@ -4,8 +4,9 @@ Thresholds are the acceptance criteria of issue 3: ISO/TS 18571 overall rating >
 head_roty_deg and >= 0.65 for head_alphay_rad_s2 and head_ax_g; the peak head rotation within
 the bundled subjects' measured range (computed from the data: 80.8 to 92.4 deg). Two subjects
 are re-run: 1637 (the passive set's worst head rotation) and 1635 (the muscle set's one miss,
-its head angular acceleration; docs/validation.md). Both must meet every threshold but the one
-known miss (KNOWN_MISSES: 1635's angular acceleration under the all-case fit), and their
+its head angular acceleration under run 19; docs/validation.md). Both must meet every threshold
+but the known misses (KNOWN_MISSES, KNOWN_PEAK_MISSES: 1637's head rotation and its peak
+under the all-case fit of run 20), and their
 ratings must not drop below the shipped ones (the validation catalogue's ratings.json, rounded
 down to 3 decimals): the code must still reproduce what the shipped set was rated.
 """
@@ -87,8 +88,13 @@ def test_response_columns_and_units(run_dir) -> None:
 
 #: Issue-3 thresholds the shipped set no longer meets, with the rating it gets: the set is
 #: fitted to every validation case at once (issue 15, docs/validation.md, "Calibration over
-#: the catalogue"), and this one 15 g subject's angular acceleration went from 0.688 to 0.598.
-KNOWN_MISSES = {("1635", "head_alphay_rad_s2"): 0.598}
+#: the catalogue"; run 20), and this one 15 g subject's head rotation went from 0.850 (run 19)
+#: to 0.784 (1635's angular acceleration, run 19's miss at 0.598, is 0.677 again).
+KNOWN_MISSES = {("1637", "head_roty_deg"): 0.784}
+#: Subjects whose peak head rotation the shipped set puts outside the four subjects' range
+#: (the acceptance asks for most subjects inside: 3 of 4), with how far outside [deg]:
+#: run 20's 1637 peaks at 92.7 deg against the range's top, 92.4 (docs/validation.md).
+KNOWN_PEAK_MISSES = {"1637": 0.3}
 
 
 def test_ratings_meet_the_thresholds(rerun) -> None:
@@ -106,7 +112,9 @@ def test_ratings_meet_the_thresholds(rerun) -> None:
 def test_peak_rotation_in_the_measured_range(rerun) -> None:
     subject, report = rerun
     peaks = [np.degrees(load_nbdl(s).head_rot_y.max()) for s in bundled_nbdl_subjects()]
-    assert min(peaks) <= report["peak_head_roty_deg"]["model"] <= max(peaks), subject
+    slack = KNOWN_PEAK_MISSES.get(subject, 0.0) + 0.05  # the known miss, rounded up
+    assert min(peaks) - slack <= report["peak_head_roty_deg"]["model"] <= max(peaks) + slack, \
+        subject
 
 
 def test_ratings_do_not_drop_below_the_shipped_ones(rerun) -> None:

@@ -43,22 +43,23 @@ class Parameter:
 #: upper_ext, started at 0.8 (a probe: Nightingale's OC-C2 extension inside at 4 of 7 moments
 #: with Panjabi's C0-C1 and C1-C2 within 20 %). Run 19 starts at the same point with run 18's
 #: upper_ext (0.7823), with the Kang side ax read as the lateral head acceleration. Run 20
-#: (the reflex activation, the lateral parameters) starts at run 19's best, with muscle_max
-#: 33 N·m, muscle_tone 0.5, muscle_aref 150 m/s² (probes on 1635, 1637, 1590, 1595: the 15 g
-#: peaks inside or near the range, the 8 g ones as run 19's), rx_stiffen 3 and shear_y_k1
-#: 8e6 N/m² (probes on Kang side: kinematics 0.86, base loads 0.67; the assumed 2e8: 0.68
-#: and 0.52).
+#: (the reflex activation, the lateral parameters) starts at run 19's best with muscle_tone
+#: 0.5, muscle_aref 150 m/s², muscle_max 26 N·m, ry_stiffen 3, upper_c0 10 N·m·s/rad,
+#: rx_stiffen 3 and shear_y_k1 8e6 N/m² (probes over the whole catalogue, docs/validation.md
+#: "Calibration over the catalogue": Kang side kinematics 0.86 and base loads 0.67 against
+#: 0.68 and 0.52 with the assumed 2e8 N/m²; Nightingale 37 of 42 moments against 31 at
+#: ry_stiffen 8.46; the 8 g head's oscillation after 130 ms damped by upper_c0).
 DYNAMIC: tuple[Parameter, ...] = (
     Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
     Parameter("ry_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad", "ry damping inside the range"),
     Parameter("ry_c1", 1.0, 5000.0, 1362.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
-    Parameter("ry_stiffen", 0.5, 30.0, 8.460, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
+    Parameter("ry_stiffen", 0.5, 30.0, 3.0, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
     Parameter("t1_scale", 0.2, 10.0, 7.846, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
     Parameter("upper_k0", 0.05, 40.0, 1.329, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
-    Parameter("upper_c0", 0.5, 150.0, 2.841, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 10.0, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
     Parameter("muscle_kp", 10.0, 5000.0, 118.5, True, "N·m/rad", "muscles: head-in-space gain"),
     Parameter("muscle_kd", 0.5, 100.0, 12.81, True, "N·m·s/rad", "muscles: head rate gain"),
-    Parameter("muscle_max", 5.0, 100.0, 33.0, True, "N·m",
+    Parameter("muscle_max", 5.0, 100.0, 26.0, True, "N·m",
               "muscles: strength at full activation"),
     Parameter("shear_k1", 1.0e6, 1.0e9, 5.896e7, True, "N/m²",
               "x (antero-posterior) shear stiffening beyond ±1 mm, every joint"),
