@@ -47,8 +47,18 @@ def test_core_is_built_where_required() -> None:
         assert core.available(), core.why_unavailable()
 
 
+def _compiled_tissue(tissue: pinneck.TissueSet) -> pinneck.TissueSet:
+    """The set without the muscles' reflex activation (pinneck.activation), which the core
+    does not have (it falls back, test_activation_falls_back_to_python): its muscles, the
+    default set's otherwise, are compared."""
+    if tissue.muscles is None:
+        return tissue
+    return replace(tissue, muscles=replace(tissue.muscles, activation=None))
+
+
 def _systems() -> list[tuple[str, NeckSystem]]:
     nbdl = load_scenario("examples/nbdl_15g_frontal.toml")  # muscles, table-driven torso
+    nbdl = replace(nbdl, tissue=_compiled_tissue(nbdl.tissue))
     placeholder = pinneck.load_tissue("placeholder")
     out = [("nbdl", NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion, gravity=True)),
            ("jaw-sled", NeckSystem(pinneck.load_model("head_neck_jaw"), placeholder, SLED)),
@@ -171,7 +181,7 @@ def test_core_run_agrees_with_python_bdf(model: str, lock: str) -> None:
     rtol 1e-6, agree within the tolerance (3e-5 of each channel's peak, as CVODE and BDF in
     tests/test_cvode.py)."""
     neck = pinneck.load_model(model, lock=lock)
-    tissue = pinneck.load_tissue("nbdl_calibrated")
+    tissue = _compiled_tissue(pinneck.load_tissue("nbdl_calibrated"))
     runs = {m: pinneck.simulate(neck, tissue, SLED, options=IntegrationOptions(
         t_end=0.1, rtol=1e-6, atol=1e-8, method=m, dt_out=0.002)) for m in ("CORE", "BDF")}
     a, b = runs["CORE"], runs["BDF"]
@@ -278,6 +288,14 @@ def test_start_posture_is_compiled() -> None:
     for name, system in SYSTEMS:
         if name.startswith("posture"):
             assert system.q0 is not None and core.unsupported(system) == "", name
+
+
+def test_activation_falls_back_to_python() -> None:
+    """The default set's reflex activation (pinneck.activation) is not compiled."""
+    nbdl = load_scenario("examples/nbdl_15g_frontal.toml")
+    system = NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion)
+    assert system.activation is not None
+    assert "activation" in core.unsupported(system)
 
 
 @pytest.mark.parametrize("change, needle", [
