@@ -71,8 +71,9 @@ def test_contact_forces_in_the_equations_agree_with_rnea_and_fext(rear: dict, se
     tau_c, states = contacts.evaluate(t, torso, y[:n], y[n:2 * n], y[2 * n:])
     assert states[0].fn > 100.0  # in contact
     tau = system.tissue_forces(y[:n], y[n:2 * n])
-    if system.muscles is not None:
-        tau = tau + system.muscles.forces(torso.q, torso.v, y[:n], y[n:2 * n])
+    if system.muscles is not None:  # times the reflex activation a(t) (pinneck.activation)
+        act = 1.0 if system.activation is None else system.activation(t)
+        tau = tau + act * system.muscles.forces(torso.q, torso.v, y[:n], y[n:2 * n])
     model = system.dynamics.model
     d = model.createData()
     q = np.concatenate([torso.q, y[:n]])

@@ -19,7 +19,8 @@ Factor = Callable[[str | None, str, str], float]
 
 
 def scale_tissue(tissue: TissueSet, factor: Factor, *, explicit: Iterable[tuple[str, str]] = (),
-                 muscles: Mapping[str, float] | None = None, name: str | None = None,
+                 muscles: Mapping[str, float] | None = None,
+                 activation: Mapping[str, float] | None = None, name: str | None = None,
                  provenance: Mapping[str, Any] | None = None) -> TissueSet:
     """A copy of a tissue set with its stop-law constants (and muscles) multiplied by factors.
 
@@ -30,6 +31,8 @@ def scale_tissue(tissue: TissueSet, factor: Factor, *, explicit: Iterable[tuple[
         explicit: (joint, component) pairs to write into ``[joints]`` even where the set
             falls back to its defaults (their scaled values then stand in the file).
         muscles: Factor of each muscle parameter (``kp``, ``kd``, ``max_moment``).
+        activation: Factor of each parameter of the muscles' activation (``delay``,
+            ``time_constant``, ``reference_acceleration``; :mod:`pinneck.activation`).
         name: Name of the new set (default ``<name>_scaled``).
         provenance: Entries added to the set's provenance.
 
@@ -50,6 +53,10 @@ def scale_tissue(tissue: TissueSet, factor: Factor, *, explicit: Iterable[tuple[
     if muscles and new_muscles is not None:
         new_muscles = replace(new_muscles, **{k: getattr(new_muscles, k) * f
                                               for k, f in muscles.items()})
+    act = None if new_muscles is None else new_muscles.activation
+    if activation and new_muscles is not None and act is not None:
+        new_muscles = replace(new_muscles, activation=replace(
+            act, **{k: getattr(act, k) * f for k, f in activation.items()}))
     out = replace(tissue, name=name or f"{tissue.name}_scaled", defaults=defaults,
                   joints=joints, muscles=new_muscles,
                   provenance={**tissue.provenance, **(provenance or {})})
