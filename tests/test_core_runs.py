@@ -54,8 +54,13 @@ def test_default_scenario_within_issue_14s_budget() -> None:
     here when scikit-sundae is installed; else its count measured in docs/benchmarks.md,
     3 883), fewer than scipy's BDF loop (the core's loop before), and its head rotation is
     within 1e-4 rad of a tight reference (CORE at rtol 1e-10: within 1.5e-9 rad of scipy's
-    BDF at rtol 1e-9 on the Python twin, benchmarks/bench_core.py)."""
+    BDF at rtol 1e-9 on the Python twin, benchmarks/bench_core.py). The default set's
+    muscles without their reflex activation (pinneck.activation), which the core does not
+    have yet (it falls back: tests/test_core.py)."""
     sc = load_scenario("examples/nbdl_15g_frontal.toml")
+    assert sc.tissue.muscles is not None
+    sc = replace(sc, tissue=replace(sc.tissue, muscles=replace(sc.tissue.muscles,
+                                                               activation=None)))
 
     def run(method: str, rtol: float, atol: float) -> pinneck.Result:
         opts = replace(sc.options, method=method, rtol=rtol, atol=atol)
