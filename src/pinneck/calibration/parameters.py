@@ -44,7 +44,7 @@ class Parameter:
 #: with Panjabi's C0-C1 and C1-C2 within 20 %). Run 19 starts at the same point with run 18's
 #: upper_ext (0.7823), with the Kang side ax read as the lateral head acceleration. Run 20
 #: (the reflex activation, the lateral parameters) starts at run 19's best with muscle_tone
-#: 0.5, muscle_aref 150 m/s², muscle_max 26 N·m, ry_stiffen 3, upper_c0 10 N·m·s/rad,
+#: 0.5, muscle_aref 100 m/s², muscle_max 26 N·m, ry_stiffen 3, upper_c0 10 N·m·s/rad,
 #: rx_stiffen 3 and shear_y_k1 8e6 N/m² (probes over the whole catalogue, docs/validation.md
 #: "Calibration over the catalogue": Kang side kinematics 0.86 and base loads 0.67 against
 #: 0.68 and 0.52 with the assumed 2e8 N/m²; Nightingale 37 of 42 moments against 31 at
