@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck import cvode
+from pinneck import core, cvode
 from pinneck.calibration import (
     DYNAMIC,
     PEAK_SCALE_DEG,
@@ -110,7 +110,8 @@ def test_cli_writes_a_loadable_tissue_with_provenance(tmp_path) -> None:
     assert "Panjabi" in prov["data"] and prov["wall_time_s"] > 0
     tissue = load_tissue(out)
     assert tissue.status == "calibrated" and "fit:" in tissue.params("c3_c2", "ry").source
-    assert prov["integration"] == "BDF"
+    # the default method: the compiled core where it is built (issue 14), else BDF
+    assert prov["integration"] == ("CORE" if core.available() else "BDF")
 
 
 @pytest.mark.skipif(not cvode.available(), reason="scikit-sundae not installed")

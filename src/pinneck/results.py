@@ -154,7 +154,8 @@ class Result:
 def _csv_text(series: Series) -> str:
     header = ",".join(["time_s", *series.channels])
     body = np.column_stack([series.time_s, *series.channels.values()])
-    return "\n".join([header] + [",".join(f"{x:.10g}" for x in row) for row in body]) + "\n"
+    row = ",".join(["%.10g"] * body.shape[1])  # one % per row: 2x a format per value
+    return "\n".join([header] + [row % tuple(values) for values in body.tolist()]) + "\n"
 
 
 def save_result(result: Result, directory: str | Path) -> list[Path]:

@@ -39,12 +39,13 @@ from pinneck.excitation import (
     delta_v_pulse,
     trapezoid,
 )
-from pinneck.model import NeckModel, load_model
+from pinneck.loadcache import cached_model, cached_tissue
+from pinneck.model import NeckModel
 from pinneck.posture import Posture, posture_from_table
 from pinneck.results import Result
 from pinneck.seed_tables import STANDARD_GRAVITY
 from pinneck.simulate import IntegrationOptions, simulate
-from pinneck.tissue import DEFAULT_TISSUE, TissueSet, Unloading, load_tissue
+from pinneck.tissue import DEFAULT_TISSUE, TissueSet, Unloading
 from pinneck.tomlfile import read_toml
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -279,7 +280,7 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
             from pinneck.helmet import helmet_from_table
 
             urdf = str(helmet_from_table(src, mtab["helmet"], urdf))
-        model = load_model(urdf, lock=mtab.get("lock"))
+        model = cached_model(urdf, lock=mtab.get("lock"))  # once per file in a sweep
     except NotFoundError as exc:
         names = ", ".join(exc.available)
         raise InputError(src, "model.urdf", exc.name,
@@ -297,7 +298,7 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
     if tfile.endswith(".toml") or "/" in tfile:
         tfile = str(_path(src, "tissue.file", tfile, base))
     try:
-        tissue = load_tissue(tfile)
+        tissue = cached_tissue(tfile)
     except NotFoundError as exc:
         names = ", ".join(exc.available)
         raise InputError(src, "tissue.file", exc.name,

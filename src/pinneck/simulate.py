@@ -344,10 +344,18 @@ def simulate(
     run_meta = run_metadata(neck, tissue, motion, integration=integration, gravity=gravity,
                             preload=preload, muscles=system.muscles is not None, **extra)
     main = np.isin(sol.t, t_out)
-    compute = core.channels if engine == "compiled" else compute_channels
-    channels = compute(system, sol.t[main], sol.y[:, main])
+    hit = np.isin(sol.t, t_fine) if t_fine.size else None
     fine = None
-    if t_fine.size:
-        hit = np.isin(sol.t, t_fine)
-        fine = Series(sol.t[hit], criteria_channels(system, sol.t[hit], sol.y[:, hit]))
+    if engine == "compiled":  # one call of the core on the union of both grids
+        every = core.channels(system, sol.t, sol.y)
+        channels = {k: v[main] for k, v in every.items()}
+        if hit is not None:  # criteria_channels' names and order, the same values
+            names = ["head.acc.x", "head.acc.y", "head.acc.z"] + [
+                f"{c.name}.{q}.{a}" for c in neck.connections for q in ("force", "moment")
+                for a in "xyz"]
+            fine = Series(sol.t[hit], {k: every[k][hit] for k in names})
+    else:
+        channels = compute_channels(system, sol.t[main], sol.y[:, main])
+        if hit is not None:
+            fine = Series(sol.t[hit], criteria_channels(system, sol.t[hit], sol.y[:, hit]))
     return Result(sol.t[main], channels, run_meta, neck.urdf_path, high_rate=fine)

@@ -46,7 +46,7 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
              model: Any, *, unloading: Unloading | str = Unloading.ELASTIC,
              panjabi: bool = True, cfc: float | None = None, method: str | None = None,
              thresholds: Mapping[str, float] | None = None,
-             cases: Sequence[Any] = ()) -> tuple[list[float], Evaluation]:
+             cases: Sequence[Any] = (), pool: Any = None) -> tuple[list[float], Evaluation]:
     """Residuals (1 − overall rating of every subject and channel, plus Panjabi terms).
 
     With ``thresholds`` (channel -> minimum overall rating), each rating below its threshold
@@ -57,11 +57,14 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
     ``cases``: validation cases (:class:`pinneck.validation.case.ValidationCase`) whose
     residuals (:func:`pinneck.calibration.cases.case_residuals`, with ``thresholds``' switch
     for their own acceptance terms) are added; their ratings are keyed by case name.
+    ``pool``: a :class:`pinneck.calibration.pool.SubjectPool` of these ``tests`` and
+    ``model`` that runs the subjects in its processes (the same numbers; default: in this
+    process, in threads for compiled runs).
     """
     import numpy as np
 
-    from pinneck.exceptions import IntegrationError
-    from pinneck.nbdl import T1_CFC, options_for, rate_response, response, run_nbdl
+    from pinneck.calibration.pool import rate_subject
+    from pinneck.nbdl import T1_CFC
 
     tissue = build_tissue(x, unloading=unloading)
     res: list[float] = []
@@ -71,19 +74,14 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
     measured_peaks = [float(np.max(test.file_columns()["head_roty_deg"])) for test in tests]
     lo, hi = (min(measured_peaks), max(measured_peaks)) if measured_peaks else (0.0, 0.0)
 
-    def rate(test: Any) -> tuple[dict[str, float], float, bool]:
-        try:
-            result = run_nbdl(test, model, tissue, cfc=T1_CFC if cfc is None else cfc,
-                              options=options_for(test, dt_high_rate=0.0,  # rated only
-                                                  **({"method": method} if method else {})))
-            resp = response(test, result)
-            rt = rate_response(test, resp, channels)
-            return ({c: r.overall for c, r in rt.items()}, float(np.max(resp["head_roty_deg"])),
-                    False)
-        except IntegrationError:
-            return dict.fromkeys(channels, 0.0), float("nan"), True
+    cfc_hz = T1_CFC if cfc is None else cfc
 
-    for test, (rating, peak, diverged) in zip(tests, _map(rate, tests, method), strict=True):
+    def rate(test: Any) -> tuple[dict[str, float], float, bool]:
+        return rate_subject(test, model, tissue, channels, cfc_hz, method)
+
+    outcomes = (pool.rate(x, Unloading(unloading).value, channels, cfc_hz, method)
+                if pool is not None else _map(rate, tests, method))
+    for test, (rating, peak, diverged) in zip(tests, outcomes, strict=True):
         ratings[test.subject], peaks[test.subject] = rating, peak
         if diverged:
             failed.append(test.subject)
@@ -137,7 +135,8 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
               progress: bool = True, start: Mapping[str, float] | None = None,
               initial: int | None = None, thresholds: Mapping[str, float] | None = None,
               method: str | None = None, cases: Sequence[str] = (),
-              free: Sequence[str] | None = None) -> CalibrationResult:
+              free: Sequence[str] | None = None,
+              workers: int | None = None) -> CalibrationResult:
     """Fit the dynamic parameters (:data:`DYNAMIC`) to NBDL subjects, seeded and reproducible.
 
     Method: ``initial`` points of a seeded Latin hypercube in the (log-)scaled box, plus the
@@ -150,6 +149,9 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     ratings, so a fit is reproducible only with the same method). ``cases``: validation case
     files fitted at once with the subjects (:func:`evaluate`); ``subjects`` may then be empty.
     ``free``: names of the parameters searched (default all); the others stay at their start.
+    ``workers``: processes running the subjects of an evaluation
+    (:class:`~pinneck.calibration.pool.SubjectPool`; default one per core; 1: in this
+    process). The fit is the same whatever the number.
 
     Raises:
         InputError: A name in ``free`` is not a parameter of :data:`DYNAMIC`.
@@ -162,6 +164,7 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     from scipy.stats import qmc
     from tqdm import tqdm
 
+    from pinneck.calibration.pool import SubjectPool
     from pinneck.model import load_model
     from pinneck.nbdl import NBDL_OPTIONS, T1_CFC
     from pinneck.validation import load_nbdl
@@ -187,7 +190,7 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
         x = dict(x_start)
         x.update({p.name: from_unit(p, float(v)) for p, v in zip(searched, u, strict=True)})
         _, ev = evaluate(x, tests, channels, model, unloading=unloading, panjabi=panjabi,
-                         thresholds=thresholds, method=method, cases=case_list)
+                         thresholds=thresholds, method=method, cases=case_list, pool=pool)
         history.append(ev)
         best = min(h.cost for h in history)
         bar.set_postfix(cost=f"{ev.cost:.3f}", best=f"{best:.3f}")
@@ -197,12 +200,18 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     n_init = max(1, min(budget // 4, 6) if initial is None else initial)
     points = [np.array([to_unit(p, x_start[p.name]) for p in searched])]
     points += list(qmc.LatinHypercube(d=len(searched), seed=seed).random(n_init - 1))
-    scores = [cost_of(u) for u in points[:budget]]
-    u_best = points[int(np.argmin(scores))]
-    if len(history) < budget:
-        minimize(cost_of, u_best, method="Nelder-Mead",
-                 options={"maxfev": budget - len(history), "xatol": 1e-3, "fatol": 1e-4,
-                          "initial_simplex": _simplex(u_best)})
+    use_pool = len(tests) > 1 and (workers or os.cpu_count() or 1) > 1
+    pool = SubjectPool(tests, "head_neck", "plane", workers) if use_pool else None
+    try:
+        scores = [cost_of(u) for u in points[:budget]]
+        u_best = points[int(np.argmin(scores))]
+        if len(history) < budget:
+            minimize(cost_of, u_best, method="Nelder-Mead",
+                     options={"maxfev": budget - len(history), "xatol": 1e-3, "fatol": 1e-4,
+                              "initial_simplex": _simplex(u_best)})
+    finally:
+        if pool is not None:
+            pool.close()
     bar.close()
     best = min(history, key=lambda h: h.cost)
     wall = time.perf_counter() - t0

@@ -48,14 +48,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", "-o", type=Path, required=True, help="tissue TOML file to write")
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--budget", type=int, default=100,
-                   help="objective evaluations (default 100; about 6 s each for 4 subjects "
-                   "with BDF)")
+                   help="objective evaluations (default 100; about 0.5-1.5 s each for 4 "
+                   "subjects with CORE, 6 s with BDF)")
     p.add_argument("--initial", type=int, default=None,
                    help="start points of the Latin hypercube, the start point included "
                    "(default: budget/4, at most 6; 1: Nelder-Mead from the start point)")
-    p.add_argument("--method", choices=sorted(IMPLICIT), default=NBDL_OPTIONS["method"],
-                   help=f"integration method of the NBDL runs (default "
-                   f"{NBDL_OPTIONS['method']}; CVODE needs scikit-sundae)")
+    p.add_argument("--method", choices=sorted(IMPLICIT), default=None,
+                   help=f"integration method of the NBDL runs (default CORE, the compiled "
+                   f"core, where it is built, else {NBDL_OPTIONS['method']}; CVODE needs "
+                   "scikit-sundae; the method is recorded in the fit's provenance)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="processes running an evaluation's subjects (default: one per core; "
+                   "1: in this process); the fit does not depend on it")
     p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default="elastic",
                    help="unloading branch of the stops during the fit (default elastic)")
     p.add_argument("--free", nargs="+", default=None, metavar="PARAMETER",
@@ -70,7 +74,7 @@ def _run(args: argparse.Namespace) -> int:
     from pinneck.calibration import ACCEPTANCE, calibrate, tissue_dict
     from pinneck.exceptions import InputError
     from pinneck.fileio import atomic_write_text
-    from pinneck.nbdl import RESPONSE_COLUMNS
+    from pinneck.nbdl import NBDL_OPTIONS, RESPONSE_COLUMNS
     from pinneck.tissue import tissue_from_dict
     from pinneck.validation import load_nbdl
 
@@ -78,6 +82,12 @@ def _run(args: argparse.Namespace) -> int:
         if c not in RESPONSE_COLUMNS:
             raise InputError("--channels", None, c, "channels among " + ", ".join(
                 RESPONSE_COLUMNS))
+    if args.method is None:  # the compiled core where it is built (same fit, ~10x faster)
+        from pinneck import core
+
+        args.method = core.NAME if core.available() else NBDL_OPTIONS["method"]
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers", None, args.workers, "a positive number of processes")
     if args.budget < 1:
         raise InputError("--budget", None, args.budget, "a positive number of evaluations")
     from pinneck.validation.case import load_case
@@ -94,6 +104,7 @@ def _run(args: argparse.Namespace) -> int:
                        cases=[str(c) for c in args.cases], initial=args.initial,
                        seed=args.seed, budget=args.budget, unloading=args.unloading,
                        progress=not args.quiet, method=args.method, free=args.free,
+                       workers=args.workers,
                        thresholds={c: v for c, v in ACCEPTANCE.items() if c in args.channels}
                        if args.acceptance else None)
     name = args.name or args.out.stem

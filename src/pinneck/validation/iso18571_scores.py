@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from pinneck.validation.dtw import banded_dtw_path
+
 #: Time step the ratings are computed on [s] (10 kHz).
 DT = 1.0e-4
 #: Inner corridor half-width, as a fraction of the largest absolute reference value [-].
@@ -124,66 +126,15 @@ def _dtw_path(
 
     The accumulated cost ``D(i, j) = (x_i - y_j)² + min(D(i-1, j), D(i, j-1), D(i-1, j-1))``
     is computed one anti-diagonal ``d = i + j`` at a time over the cells ``|i - j| < r``,
-    ``r = min(n, max(1, ceil(0.1 n)))``. The step taken into each cell (0: from (i-1, j),
-    1: from (i, j-1), 2: from (i-1, j-1); the first of equal costs) is kept, one byte per
-    band cell, and followed back from (n-1, n-1) to (0, 0).
+    ``r = min(n, max(1, ceil(0.1 n)))``, and the path followed back from (n-1, n-1) to
+    (0, 0), stepping to the first of equal costs among (i-1, j), (i, j-1), (i-1, j-1)
+    (:func:`pinneck.validation.dtw.banded_dtw_path`).
 
     Returns:
         The path's indices into ``x`` and into ``y``, from (0, 0) to (n-1, n-1).
     """
     n = x.size
-    r = min(n, max(1, math.ceil(DTW_BAND * n)))
-    width = 2 * r - 1
-    steps = np.zeros(n * width, dtype=np.int8)  # cell (i, j) at i * width + j - i + r - 1
-    # Accumulated costs of the last three anti-diagonals, cell i at position i + 1 (position
-    # 0 stands for i = -1 and stays infinite); ``spans`` holds each one's filled positions.
-    rows = np.full((3, n + 1), np.inf)
-    spans = [(1, 1), (1, 1), (1, 1)]
-    rows[0, 1] = (x[0] - y[0]) ** 2
-    spans[0] = (1, 2)
-    y_rev = y[::-1]
-    for d in range(1, 2 * n - 1):
-        i_lo = max(0, d - n + 1, (d - r) // 2 + 1)
-        i_hi = min(n - 1, d, (d + r + 1) // 2 - 1) + 1  # exclusive
-        prev1, prev2 = rows[(d - 1) % 3], rows[(d - 2) % 3]
-        vertical = prev1[i_lo:i_hi]  # D(i-1, j)
-        horizontal = prev1[i_lo + 1 : i_hi + 1]  # D(i, j-1)
-        diagonal = prev2[i_lo:i_hi]  # D(i-1, j-1)
-        best = np.minimum(np.minimum(vertical, horizontal), diagonal)
-        choice = (vertical > best).astype(np.int8) * (1 + (horizontal > best)).astype(np.int8)
-        # y[d - i] for i = i_lo .. i_hi - 1 is y reversed, from position n - 1 - d + i_lo.
-        y_part = y_rev[n - 1 - d + i_lo : n - 1 - d + i_hi]
-        cur = rows[d % 3]
-        old_lo, old_hi = spans[d % 3]
-        cur[old_lo:old_hi] = np.inf
-        cur[i_lo + 1 : i_hi + 1] = (x[i_lo:i_hi] - y_part) ** 2 + best
-        spans[d % 3] = (i_lo + 1, i_hi + 1)
-        first = i_lo * width + d - 2 * i_lo + r - 1
-        if width > 2:
-            steps[first : first + (i_hi - i_lo) * (width - 2) : width - 2] = choice
-        else:
-            cells = np.arange(i_lo, i_hi)
-            steps[cells * width + d - 2 * cells + r - 1] = choice
-    path_i = np.empty(2 * n - 1, dtype=np.intp)
-    path_j = np.empty(2 * n - 1, dtype=np.intp)
-    table = steps.data  # a memoryview: indexing it gives Python ints, fast
-    i = j = n - 1
-    count = 0
-    while True:
-        path_i[count] = i
-        path_j[count] = j
-        count += 1
-        if i == 0 and j == 0:
-            break
-        step = table[i * width + j - i + r - 1]
-        if step == 0:
-            i -= 1
-        elif step == 1:
-            j -= 1
-        else:
-            i -= 1
-            j -= 1
-    return path_i[count - 1 :: -1], path_j[count - 1 :: -1]
+    return banded_dtw_path(x, y, min(n, max(1, math.ceil(DTW_BAND * n))))
 
 
 def _smoothed_derivative(values: NDArray[np.float64]) -> NDArray[np.float64]:
