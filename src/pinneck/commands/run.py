@@ -43,16 +43,10 @@ def _run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - start
     with staged_folder(args.out) as stage:  # renamed to args.out once complete
         staged = save_result(result, stage)
-        if not args.no_plots:
-            from pinneck.postprocess import write_plots
+        if not (args.no_plots and args.no_replay):
+            from pinneck.postprocess import write_outputs  # plots and replay on two cores
 
-            staged += write_plots(result)
-        if not args.no_replay:
-            from pinneck.postprocess import write_replay
-
-            replay = write_replay(result)
-            if replay is not None:
-                staged.append(replay)
+            staged += write_outputs(result, plots=not args.no_plots, replay=not args.no_replay)
     result.directory = Path(args.out)  # where the staged folder now is
     written = [Path(args.out) / Path(p).relative_to(stage) for p in staged]
     if not args.quiet:

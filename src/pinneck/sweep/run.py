@@ -244,7 +244,11 @@ def _run_pool(fn: Callable, todo: list[dict], bar: Any, workers: int) -> None:
     # forkserver: workers fork from a clean, single-threaded server that imported pinneck
     # once (no inherited BLAS threads or Pinocchio state; faster start than spawn)
     ctx = mp.get_context("forkserver")
-    ctx.set_forkserver_preload(["pinneck.scenario", "pinneck.sweep", "pinneck.injury"])
+    # what a run imports on first use, too (the compiled core, the criteria's filters):
+    # imported once in the server instead of once per worker (0.4 s each)
+    ctx.set_forkserver_preload(["pinneck.scenario", "pinneck.sweep", "pinneck.sweep.run",
+                                "pinneck.injury", "pinneck.injury.report", "pinneck.core",
+                                "pinneck._core", "scipy.signal", "scipy.stats"])
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
         pending = {ex.submit(fn, task) for task in todo}
         while pending:

@@ -289,10 +289,24 @@ def make_plots(source: Result | Run | str | os.PathLike[str],
     run = load_run(source)
     subject = load_subject(run)
     target = Path(out_dir) if out_dir is not None else run.directory / "plots"
+    written, cursors = render_figures(run, subject, list(FIGURES), target, formats, dpi)
+    write_cursors(target, cursors)
+    return written
+
+
+def render_figures(run: Run, subject: Subject | None, stems: list[str], target: Path,
+                   formats: tuple[str, ...] = FORMATS, dpi: int = 110
+                   ) -> tuple[list[Path], dict[str, list[list[float]]]]:
+    """Write the figures ``stems`` (keys of :data:`FIGURES`) of a run into ``target``.
+
+    Returns:
+        The files written, in ``stems`` order, and each time-series figure's time axes
+        (:func:`time_axes`) by stem.
+    """
     written: list[Path] = []
     cursors: dict[str, list[list[float]]] = {}
-    for stem, build in FIGURES.items():
-        fig = build(run, subject)
+    for stem in stems:
+        fig = FIGURES[stem](run, subject)
         if fig is None:
             continue
         for fmt in formats:
@@ -303,8 +317,14 @@ def make_plots(source: Result | Run | str | os.PathLike[str],
                                               parents=True))
         if stem != "pose_sequence":
             cursors[stem] = time_axes(fig)
-    atomic_write_bytes(target / CURSOR_FILE, json.dumps(cursors).encode("utf-8"), parents=True)
-    return written
+    return written, cursors
+
+
+def write_cursors(target: Path, cursors: dict[str, list[list[float]]]) -> Path:
+    """Write :data:`CURSOR_FILE` (the figures' time axes, in :data:`FIGURES` order)."""
+    ordered = {stem: cursors[stem] for stem in FIGURES if stem in cursors}
+    return atomic_write_bytes(target / CURSOR_FILE, json.dumps(ordered).encode("utf-8"),
+                              parents=True)
 
 
 #: Where the time axes of each figure are (read by the report's cursor).

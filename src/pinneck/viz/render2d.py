@@ -100,6 +100,6 @@ def draw(ax: Axes, layers: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
     rgba = np.concatenate([c for _, c, _ in layers])
     depth = np.concatenate([d for _, _, d in layers])
     order = np.argsort(depth)
-    collection = PolyCollection(list(tris[order]), facecolors=rgba[order], edgecolors=rgba[order],
+    collection = PolyCollection(tris[order], facecolors=rgba[order], edgecolors=rgba[order],
                                 linewidths=0.25, zorder=zorder, antialiased=True)
     ax.add_collection(collection, autolim=False)
