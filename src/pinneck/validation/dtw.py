@@ -66,7 +66,7 @@ def _backtrack(acc: NDArray[np.float64], lo: list[int], n: int
                ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """Follow the cheapest steps back from (n-1, n-1) to (0, 0)."""
     width = acc.shape[1]
-    flat = memoryview(np.ascontiguousarray(acc)).cast("B").cast("d")  # Python floats, fast
+    flat = np.ascontiguousarray(acc).reshape(-1).data  # indexing gives Python floats, fast
 
     def cost(i: int, j: int) -> float:
         if i < 0 or j < 0:

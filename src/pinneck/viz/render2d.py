@@ -100,6 +100,8 @@ def draw(ax: Axes, layers: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
     rgba = np.concatenate([c for _, c, _ in layers])
     depth = np.concatenate([d for _, _, d in layers])
     order = np.argsort(depth)
-    collection = PolyCollection(tris[order], facecolors=rgba[order], edgecolors=rgba[order],
+    # one (k, 3, 2) array: matplotlib's fast path (a list of arrays makes each path alone)
+    collection = PolyCollection(tris[order],  # type: ignore[arg-type]  # (N, M, 2) is allowed
+                                facecolors=rgba[order], edgecolors=rgba[order],
                                 linewidths=0.25, zorder=zorder, antialiased=True)
     ax.add_collection(collection, autolim=False)
