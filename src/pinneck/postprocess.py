@@ -2,11 +2,11 @@
 
 The figures and the replay take two to three times the run itself, and each is independent
 of the others. :func:`write_outputs` splits them between this process and one forked child
-(it inherits the result and the imported modules: nothing is re-read or pickled but the
-list of files and the figures' time axes coming back), so on two cores the wall time is
-about the larger half. The files are the same bytes as written one after the other
-(each figure is drawn the same way in either process); without ``fork`` (Windows, macOS
-spawn) or on one core they are written in this process.
+(it inherits the result and the plotting modules, imported once before the fork: nothing
+is re-read or pickled but the list of files and the figures' time axes coming back), so on
+two cores the wall time is about the larger half. The files are the same bytes as written
+one after the other (each figure is drawn the same way in either process); without
+``fork`` (Windows, macOS spawn) or on one core they are written in this process.
 """
 
 from __future__ import annotations
@@ -82,6 +82,8 @@ def write_outputs(result: Result, *, plots: bool = True, replay: bool = True,
     if not plots:
         out = write_replay(result) if replay else None
         return [out] if out is not None else []
+    # imported before the fork (matplotlib, pandas, SciPy's spatial: about 1 s): once, not
+    # once in each process
     from pinneck.viz.plots import FIGURES, write_cursors
 
     if parallel is None:

@@ -21,7 +21,6 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from pinneck.viz.results import Run
 
@@ -32,19 +31,19 @@ class Subject:
 
     Attributes:
         label: Legend label (``"NBDL subject-1635"``).
-        data: The subject table (``time_ms`` and the README columns).
+        data: The subject table: column name (``time_ms`` and the README columns) -> values.
         time: Subject sample times on the run's time base [s].
     """
 
     label: str
-    data: pd.DataFrame
+    data: dict[str, np.ndarray]
     time: np.ndarray
 
     def get(self, column: str, scale: float = 1.0) -> np.ndarray | None:
         """A subject column times ``scale``, or ``None`` when absent."""
-        if column not in self.data.columns:
+        if column not in self.data:
             return None
-        return self.data[column].to_numpy(dtype=float) * scale
+        return self.data[column] * scale
 
     def diff(self, a: str, b: str, scale: float = 1.0) -> np.ndarray | None:
         """``(a - b) * scale`` for two subject columns, or ``None`` when either is absent."""
@@ -74,6 +73,22 @@ def _referenced(value: object) -> str | None:
     return None
 
 
+def _read_table(text: str) -> dict[str, np.ndarray]:
+    """A numeric CSV with a header row as column -> float values (no pandas: 0.5 s to import).
+
+    Raises:
+        ValueError: A cell is not a number or a row has another number of cells.
+    """
+    lines = [line for line in text.splitlines() if line.strip()]
+    if not lines:
+        raise ValueError("empty table")
+    names = [n.strip() for n in lines[0].split(",")]
+    rows = [[float(c) if c.strip() else float("nan") for c in line.split(",")]
+            for line in lines[1:]]
+    values = np.array(rows, dtype=float).reshape(len(rows), len(names))
+    return {n: values[:, k].copy() for k, n in enumerate(names)}
+
+
 def load_subject(run: Run) -> Subject | None:
     """The NBDL subject of a run, or ``None`` when the run has none (or it cannot be read)."""
     exc = _excitation(run)
@@ -83,17 +98,16 @@ def load_subject(run: Run) -> Subject | None:
     table = None
     try:
         if local.is_file():
-            table = pd.read_csv(local)
+            table = _read_table(local.read_text(encoding="utf-8"))
         elif name and Path(name).is_file():
-            table = pd.read_csv(name)
+            table = _read_table(Path(name).read_text(encoding="utf-8"))
         elif name:
             bundled = resources.files("pinneck") / "data" / "nbdl" / Path(name).name
             if bundled.is_file():
-                with bundled.open("r", encoding="utf-8") as handle:
-                    table = pd.read_csv(handle)
-    except (OSError, ValueError, pd.errors.ParserError):
+                table = _read_table(bundled.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
         return None
-    if table is None or "time_ms" not in table.columns:
+    if table is None or "time_ms" not in table:
         return None
     offset = exc.get("time_offset_s", exc.get("subject_time_offset_s", 0.0))
     try:
@@ -101,7 +115,7 @@ def load_subject(run: Run) -> Subject | None:
     except (TypeError, ValueError):
         offset = 0.0
     stem = Path(name).name.removesuffix(".csv") if name else "subject"
-    time = table["time_ms"].to_numpy(dtype=float) / 1000.0 - offset
+    time = table["time_ms"] / 1000.0 - offset
     return Subject(f"NBDL {stem}", table, time)
 
 
