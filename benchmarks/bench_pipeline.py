@@ -26,6 +26,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from pathlib import Path
 
 from _common import NBDL, ROOT, table
@@ -145,11 +146,16 @@ def calibration(trees: dict[str, dict[str, str]], tmp: Path) -> None:
     for name, env in trees.items():
         wall, cpu, _ = _timed(cal + ["--budget", "12", "--out", str(tmp / f"{name}.toml")], env)
         rows.append((f"{name}: --budget 12", f"{wall:.1f}", f"{cpu:.1f}", _load()))
+    fits = [tomllib.loads((tmp / f"{name}.toml").read_text())["provenance"] for name in trees]
+    same = all(fits[0][k] == fits[1][k] for k in ("parameters", "final_cost", "final_ratings"))
     wall, cpu, _ = _timed([sys.executable, "-m", "pinneck.cli", "calibrate", "-q", "--out",
                            str(tmp / "default.toml")], trees["after"])
     rows.append(("after: default (100 evaluations)", f"{wall:.1f}", f"{cpu:.1f}", _load()))
     print("\n3. pinneck calibrate (the four NBDL subjects); target: default <= 90 s")
     print(table(rows, ("run", "wall [s]", "CPU [s] (this process)", "load")))
+    print(f"   --budget 12 fits of the two trees: the same parameters, cost and ratings: "
+          f"{'yes' if same else 'NO'} (cost {fits[0]['final_cost']!r} / "
+          f"{fits[1]['final_cost']!r})")
 
 
 def main(before: str, repeat: int, count: int, calibrate: bool) -> None:

@@ -3,7 +3,8 @@
 Figures are wall-clock times on whatever machine runs them; on a shared machine compare the
 ratios printed (each measured side by side in one process), not absolute times.
 Options: ``--quick`` (MuJoCo reference at 10 µs instead of 1 µs, fewer sweep runs),
-``--skip-mujoco``, ``--skip-sweep``.
+``--skip-mujoco``, ``--skip-sweep``, ``--pipeline`` (also ``bench_pipeline.py``: ``pinneck
+run``, sweeps and calibrate against an earlier revision, about 10 min).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--skip-mujoco", action="store_true")
     ap.add_argument("--skip-sweep", action="store_true")
+    ap.add_argument("--pipeline", action="store_true", help="also bench_pipeline.py")
     args = ap.parse_args()
     import numpy as np
     import pinocchio as pin
@@ -61,6 +63,12 @@ def main() -> int:
         bench_core.main(quick=args.quick)
     else:
         print(f"skipped: {core.why_unavailable()}")
+    if args.pipeline:
+        section("6. the pipeline around the core, against an earlier revision")
+        import bench_pipeline
+
+        bench_pipeline.main(bench_pipeline.BEFORE, 2 if args.quick else 3,
+                            40 if args.quick else 100, calibrate=not args.quick)
     return 0
 
 
