@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import threading
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
@@ -87,13 +88,21 @@ class SubjectPool:
                  lock: str | None = "plane", workers: int | None = None) -> None:
         self.tests = list(tests)
         self.workers = max(1, min(workers or os.cpu_count() or 1, len(self.tests)))
-        # forkserver: a clean single-threaded parent (no tqdm or BLAS threads inherited)
-        ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["pinneck.calibration.pool", "pinneck.nbdl",
-                                    "pinneck.validation", "pinneck.core"])
+        # fork from this process when it runs no other thread (instant, and the workers
+        # inherit the imports); else from a clean single-threaded forkserver
+        methods = mp.get_all_start_methods()
+        ctx: Any
+        if "fork" in methods and threading.active_count() == 1:
+            ctx = mp.get_context("fork")
+        else:
+            ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+            if "forkserver" in methods:
+                ctx.set_forkserver_preload(["pinneck.calibration.pool", "pinneck.nbdl",
+                                            "pinneck.validation", "pinneck.core"])
         self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx,
                                          initializer=_init,
                                          initargs=(self.tests, model_name, lock))
+        self._pool.submit(os.getpid).result()  # start the workers now, before any thread
 
     def rate(self, x: Mapping[str, float], unloading: str, channels: tuple[str, ...],
              cfc: float, method: str | None) -> list[tuple[dict[str, float], float, bool]]:

@@ -176,13 +176,16 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     tests = [load_nbdl(Path(s) if Path(s).suffix else s) for s in subjects]
     case_list = [load_case(c) for c in cases]
     history: list[Evaluation] = []
-    bar = tqdm(total=budget, desc="calibrate", unit="eval", disable=not progress, leave=False)
     x_start = dict(start or start_point())
     names = [p.name for p in DYNAMIC]
     for f in free or ():
         if f not in names:
             raise InputError("--free", None, f, "parameters among " + ", ".join(names))
     searched = [p for p in DYNAMIC if free is None or p.name in free]
+    # the pool before the progress bar: its processes fork from a single-threaded parent
+    use_pool = len(tests) > 1 and (workers or os.cpu_count() or 1) > 1
+    pool = SubjectPool(tests, "head_neck", "plane", workers) if use_pool else None
+    bar = tqdm(total=budget, desc="calibrate", unit="eval", disable=not progress, leave=False)
 
     def cost_of(u: np.ndarray) -> float:
         if len(history) >= budget:
@@ -200,8 +203,6 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
     n_init = max(1, min(budget // 4, 6) if initial is None else initial)
     points = [np.array([to_unit(p, x_start[p.name]) for p in searched])]
     points += list(qmc.LatinHypercube(d=len(searched), seed=seed).random(n_init - 1))
-    use_pool = len(tests) > 1 and (workers or os.cpu_count() or 1) > 1
-    pool = SubjectPool(tests, "head_neck", "plane", workers) if use_pool else None
     try:
         scores = [cost_of(u) for u in points[:budget]]
         u_best = points[int(np.argmin(scores))]
