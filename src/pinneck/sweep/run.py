@@ -211,20 +211,24 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 1,
                      "base_dir": str(sweep.base_dir), "run_dir": str(run_dir),
                      "name": sweep.name, "injury": sweep.injury})
     fn = runner or run_one
+    local_pool = bool(todo) and workers > 1 and scheduler is None and client is None
+    pool = _pool(workers) if local_pool else None  # before the bar's thread exists
     bar = _bar(len(chosen), skipped, progress, sweep.name)
     try:
         if not todo:
             pass
+        elif pool is not None:
+            _run_pool(pool, fn, todo, bar)
         elif scheduler is not None or client is not None:
             _run_dask(fn, todo, bar, scheduler, client)
-        elif workers == 1:
+        else:
             for task in todo:
                 fn(task)
                 bar.update(1)
-        else:
-            _run_pool(fn, todo, bar, workers)
     finally:
         bar.close()
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     csv, parquet, failed = write_summary(out, [ids[i] for i in chosen])
     missing = [ids[i] for i in chosen if read_marker(out / "runs" / ids[i]) is None]
     return SweepReport(out, len(chosen), len(todo), skipped, failed, missing, csv, parquet,
@@ -238,24 +242,49 @@ def _bar(total: int, done: int, enabled: bool, name: str) -> Any:
                 unit="run", dynamic_ncols=True)
 
 
-def _run_pool(fn: Callable, todo: list[dict], bar: Any, workers: int) -> None:
-    import multiprocessing as mp
+#: What a run imports (the compiled core, the criteria's filters too): imported once before
+#: the workers start, not once in each (0.4 s a worker).
+PRELOAD = ("pinneck.scenario", "pinneck.sweep", "pinneck.sweep.run", "pinneck.injury",
+           "pinneck.injury.report", "pinneck.core", "pinneck._core", "scipy.signal",
+           "scipy.stats")
 
-    # forkserver: workers fork from a clean, single-threaded server that imported pinneck
-    # once (no inherited BLAS threads or Pinocchio state; faster start than spawn)
-    ctx = mp.get_context("forkserver")
-    # what a run imports on first use, too (the compiled core, the criteria's filters):
-    # imported once in the server instead of once per worker (0.4 s each)
-    ctx.set_forkserver_preload(["pinneck.scenario", "pinneck.sweep", "pinneck.sweep.run",
-                                "pinneck.injury", "pinneck.injury.report", "pinneck.core",
-                                "pinneck._core", "scipy.signal", "scipy.stats"])
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
-        pending = {ex.submit(fn, task) for task in todo}
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in done:
-                fut.result()  # run_one records its own errors; this raises on a crash
-                bar.update(1)
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    """A pool of ``workers`` processes, started now, that have imported :data:`PRELOAD`.
+
+    They fork from this process when it runs no other thread (instant; the imports done
+    here are inherited), else from a clean single-threaded forkserver that imported them.
+    """
+    import importlib
+    import multiprocessing as mp
+    import os
+    import threading
+
+    methods = mp.get_all_start_methods()
+    ctx: Any
+    if "fork" in methods and threading.active_count() == 1:
+        for name in PRELOAD:
+            try:
+                importlib.import_module(name)
+            except ImportError:  # e.g. no compiled core: the runs fall back
+                pass
+        ctx = mp.get_context("fork")
+    else:
+        ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        if "forkserver" in methods:
+            ctx.set_forkserver_preload(list(PRELOAD))
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    pool.submit(os.getpid).result()  # start the workers now
+    return pool
+
+
+def _run_pool(pool: ProcessPoolExecutor, fn: Callable, todo: list[dict], bar: Any) -> None:
+    pending = {pool.submit(fn, task) for task in todo}
+    while pending:
+        done, pending = wait(pending, return_when=FIRST_COMPLETED)
+        for fut in done:
+            fut.result()  # run_one records its own errors; this raises on a crash
+            bar.update(1)
 
 
 def _run_dask(fn: Callable, todo: list[dict], bar: Any, scheduler: str | None,
