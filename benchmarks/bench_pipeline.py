@@ -1,9 +1,10 @@
 """Issue 14's pipeline figures, this tree side by side with an earlier revision (fresh processes).
 
 Run: ``python benchmarks/bench_pipeline.py [--before REV] [--repeat N] [--runs N]
-[--calibrate]``. The earlier revision (default: main before the pipeline work) is extracted
-with ``git archive`` into a temporary folder and run from there (``PYTHONPATH``; the compiled
-core is the installed one for both), interleaved with this tree, best of ``--repeat``:
+[--calibrate] [--parts run,sweep]``. The earlier revision (default: main before the pipeline
+work) is extracted with ``git archive`` into a temporary folder and run from there
+(``PYTHONPATH``; the compiled core is the installed one for both), interleaved with this
+tree, best of ``--repeat``:
 
 1. ``pinneck run`` of the main job with ``method = "CORE"`` (wall and CPU time of the fresh
    process and its children), with and without plots and replay;
@@ -158,14 +159,17 @@ def calibration(trees: dict[str, dict[str, str]], tmp: Path) -> None:
           f"{fits[1]['final_cost']!r})")
 
 
-def main(before: str, repeat: int, count: int, calibrate: bool) -> None:
+def main(before: str, repeat: int, count: int, calibrate: bool,
+         parts: tuple[str, ...] = ("run", "sweep")) -> None:
     print(f"load: {_load()} (2 cores; other jobs share the machine); before = {before}\n")
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         (tmp / "old").mkdir()
         trees = {"before": _env(_extract(before, tmp / "old")), "after": _env(ROOT / "src")}
-        runs(trees, repeat, tmp)
-        sweeps(trees, count, max(1, repeat // 2), tmp)
+        if "run" in parts:
+            runs(trees, repeat, tmp)
+        if "sweep" in parts:
+            sweeps(trees, count, max(1, repeat // 2), tmp)
         if calibrate:
             calibration(trees, tmp)
 
@@ -176,5 +180,7 @@ if __name__ == "__main__":
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--runs", type=int, default=60, help="runs of each sweep (default 60)")
     ap.add_argument("--calibrate", action="store_true", help="also time the calibration")
+    ap.add_argument("--parts", default="run,sweep",
+                    help="comma-separated parts among run, sweep (default both)")
     a = ap.parse_args()
-    main(a.before, a.repeat, a.runs, a.calibrate)
+    main(a.before, a.repeat, a.runs, a.calibrate, tuple(a.parts.split(",")))
