@@ -186,7 +186,7 @@ def sweeps(runs: int) -> list[tuple]:
                          f"{rate[workers]:.0f}",
                          "" if workers == 1 else f"{rate[2] / rate[1] / 2 * 100:.0f} %"))
     print(f"\n4. Sweep throughput ({runs} runs of benchmarks/sweep_200.toml's scenario, "
-          "injury criteria included; 2 workers: spawned processes, start-up included); "
+          "injury criteria included; 2 workers: a process pool, start-up included); "
           "target >= 1500 runs/min on 2 cores, efficiency >= 85 %")
     print(table(rows, ("method", "workers", "runs", "failed", "wall [s]", "runs/min",
                        "efficiency")))
