@@ -82,7 +82,7 @@ def write_outputs(result: Result, *, plots: bool = True, replay: bool = True,
     if not plots:
         out = write_replay(result) if replay else None
         return [out] if out is not None else []
-    # imported before the fork (matplotlib, pandas, SciPy's spatial: about 1 s): once, not
+    # imported before the fork (the plotting library, SciPy's spatial: about 1 s): once, not
     # once in each process
     from pinneck.viz.plots import FIGURES, write_cursors
 
