@@ -2,9 +2,9 @@
 
 Run: ``python benchmarks/bench_pipeline.py [--before REV] [--repeat N] [--runs N]
 [--calibrate] [--parts run,sweep]``. The earlier revision (default: main before the pipeline
-work) is extracted with ``git archive`` into a temporary folder and run from there
-(``PYTHONPATH``; the compiled core is the installed one for both), interleaved with this
-tree, best of ``--repeat``:
+work; its ``pinneck.core`` must fit the installed compiled core) is extracted with
+``git archive`` into a temporary folder and run from there (``PYTHONPATH``; the compiled
+core is the installed one for both), interleaved with this tree, best of ``--repeat``:
 
 1. ``pinneck run`` of the main job with ``method = "CORE"`` (wall and CPU time of the fresh
    process and its children), with and without plots and replay;
@@ -32,8 +32,10 @@ from pathlib import Path
 
 from _common import NBDL, ROOT, table
 
-#: main before issue 14's pipeline work (the baseline of docs/benchmarks.md's table).
-BEFORE = "51f242d"
+#: main before issue 14's pipeline work, with the compiled core's CVODE loop (the installed
+#: core must fit both trees: the table of docs/benchmarks.md was measured against 51f242d,
+#: main before that loop, with the core of its day).
+BEFORE = "4967e5d"
 SWEEP = """
 import json, sys, tempfile, time
 from pathlib import Path
