@@ -110,8 +110,13 @@ def test_cli_writes_a_loadable_tissue_with_provenance(tmp_path) -> None:
     assert "Panjabi" in prov["data"] and prov["wall_time_s"] > 0
     tissue = load_tissue(out)
     assert tissue.status == "calibrated" and "fit:" in tissue.params("c3_c2", "ry").source
-    # the default method: the compiled core where it is built (issue 14), else BDF
-    assert prov["integration"] == ("CORE" if core.available() else "BDF")
+    # the default method: the compiled core where it is built and runs the start tissue
+    # (issue 14), else BDF; the provenance names the method that ran
+    from pinneck.commands.calibrate import _default_method
+
+    assert prov["integration"] == _default_method(["1637"], "BDF")
+    if not core.available():
+        assert prov["integration"] == "BDF"
 
 
 @pytest.mark.skipif(not cvode.available(), reason="scikit-sundae not installed")

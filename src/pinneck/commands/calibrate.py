@@ -82,10 +82,8 @@ def _run(args: argparse.Namespace) -> int:
         if c not in RESPONSE_COLUMNS:
             raise InputError("--channels", None, c, "channels among " + ", ".join(
                 RESPONSE_COLUMNS))
-    if args.method is None:  # the compiled core where it is built (same fit, ~10x faster)
-        from pinneck import core
-
-        args.method = core.NAME if core.available() else NBDL_OPTIONS["method"]
+    if args.method is None:
+        args.method = _default_method(args.subjects, str(NBDL_OPTIONS["method"]))
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers", None, args.workers, "a positive number of processes")
     if args.budget < 1:
@@ -126,3 +124,28 @@ def _run(args: argparse.Namespace) -> int:
             print(f"  {subject}: " + ", ".join(f"{c} {v:.3f}" for c, v in rt.items()))
         print(f"  wrote {args.out}")
     return 0
+
+
+def _default_method(subjects: list[str] | None, fallback: str) -> str:
+    """The default method of the fit's NBDL runs.
+
+    CORE where the compiled core is built and runs the fit's model and start tissue (the same
+    fit, several times faster), else ``fallback``, so that the method recorded in the
+    provenance is the one that ran.
+    """
+    from pinneck import core
+
+    if not core.available():
+        return fallback
+    from pinneck.calibration.parameters import build_tissue, start_point
+    from pinneck.model import load_model
+    from pinneck.nbdl import nbdl_motion, options_for
+    from pinneck.simulate import NeckSystem
+    from pinneck.validation import load_nbdl
+
+    model = load_model("head_neck", lock="plane")
+    first = (subjects or ["1635"])[0]
+    test = load_nbdl(Path(first) if Path(first).suffix else first)
+    system = NeckSystem(model, build_tissue(dict(start_point())), nbdl_motion(test, model))
+    options = options_for(test, method=core.NAME)
+    return core.NAME if not core.unsupported(system, options) else fallback
