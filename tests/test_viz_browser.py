@@ -156,28 +156,60 @@ def test_main_replay_is_small(main_replay):
     assert size < 3e6
 
 
-def test_main_replay_fills_the_view(browser, main_replay, shots):
-    """The model's share of the 800 x 600 view, as the page opens and at times over the event.
+#: The head's projected box in page pixels [[left, top], [right, bottom]], from every vertex of
+#: the head's mesh as the page's camera projects it.
+HEAD_BOX = """(function () {
+  var D = JSON.parse(document.getElementById('pinneck-data').textContent);
+  var c = D.coloured.find(c => c[1].endsWith(':head'));
+  var o = viewer.scene_tree.find(['meshcat'].concat(c[0].split('/')).concat(['<object>'])).object;
+  viewer.scene.updateMatrixWorld(true);
+  var p = o.geometry.attributes.position, v = o.position.clone();
+  var w = window.innerWidth, h = window.innerHeight, lo = [1e9, 1e9], hi = [-1e9, -1e9];
+  for (var i = 0; i < p.count; i++) {
+    v.fromBufferAttribute(p, i).applyMatrix4(o.matrixWorld).project(viewer.camera);
+    var x = (v.x + 1) / 2 * w, y = (1 - v.y) / 2 * h;
+    lo = [Math.min(lo[0], x), Math.min(lo[1], y)]; hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
+  }
+  return [lo, hi];
+})()"""
+RECT = ("(function (e) {{ var r = e.getBoundingClientRect(); return [r.left, r.top, r.right, "
+        "r.bottom]; }})(document.getElementById('{}'))")
 
-    Issue 16 asks for at least 30 %; that is not reached (see docs/replay.md). The view
-    (orthographic, following T1's translation) is the smallest 4:3 box that holds the whole head
-    at every frame (384 x 381 mm relative to T1 in the main job) above the control bar, so the
-    head at one place fills only some 17 % of it; the whole model covers 27.0 % (at maximum
-    flexion, 160 ms) to 29.0 % (at the end) in Chromium. The test holds every sampled time at
-    26.5 % (12 % before the issue). A pixel is the model's where the same view with the model
-    hidden differs, so the legend and the bar count only where the model shows through them.
+
+def test_main_replay_fills_the_view(browser, main_replay, shots):
+    """The model's share of the 800 x 600 view over the event, and the head always in view.
+
+    Issue 16 asks for at least 30 %. The view (orthographic, following T1's translation) is a
+    window as tall as the model is at its tallest instant (upright: the head's top to 35 mm
+    below T1, 343 mm with the margins in the main job), not the head's whole 381 mm sweep; it
+    dips with the chin at full flexion (:mod:`pinneck.viz.tracking`). Measured in Chromium:
+    30.6 % (upright, before and as the head starts to move) to 34.8 % (full flexion), mean
+    32.5 % at 10 ms steps; the fixed view of the whole sweep it replaces gave 27.0 to 28.9 %
+    (12 % before the issue). A pixel is the model's where the same view with the model hidden
+    differs, so the legend and the bar count only where the model shows through them. At every
+    sampled time the head (every vertex as the page's camera projects it) is inside the view,
+    above the control bar and clear of the legend.
     """
     _open_main(browser, main_replay)
     browser.js("viewer.animator.pause()")
     time.sleep(0.3)
     shares = {}
-    for ms in (None, 0.0, 50.0, 100.0, 130.0, 160.0, 200.0, 250.0, 295.0):
+    bar = browser.js(RECT.format("pinneck-bar"))
+    key = browser.js(RECT.format("pinneck-key"))
+    for ms in (None, *np.arange(0.0, 300.0, 20.0), 295.0):
         if ms is not None:
             browser.js(f"var s = document.getElementById('pinneck-scrub'); s.value = {ms}; "
                        "s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change'));")
             time.sleep(0.3)
         now = browser.js(TIME)
         drawn = browser.screenshot(shots / f"main_replay_{now:.0f}ms.png")
+        (left, top), (right, bottom) = browser.js(HEAD_BOX)
+        assert left >= 0 and top >= 0 and right <= 800 and bottom <= bar[1], (
+            f"the head leaves the view at {now} ms: {left:.0f}-{right:.0f} x "
+            f"{top:.0f}-{bottom:.0f} px (bar from {bar[1]:.0f} px)")
+        assert right <= key[0] or top >= key[3], (
+            f"the head is under the legend at {now} ms: right {right:.0f}, top {top:.0f} px; "
+            f"legend {key}")
         browser.js(HIDE.format("false"))
         time.sleep(0.3)
         empty = browser.screenshot(shots / f"main_replay_{now:.0f}ms_background.png")
@@ -185,9 +217,10 @@ def test_main_replay_fills_the_view(browser, main_replay, shots):
         time.sleep(0.2)
         assert drawn.shape[:2] == (600, 800)
         shares[f"{now:.0f} ms"] = _changed(drawn, empty)
-    print("the model covers of the 800x600 view: "
-          + ", ".join(f"{k} {v:.1%}" for k, v in shares.items()))
-    assert min(shares.values()) >= 0.265, shares
+    values = np.array(list(shares.values()))
+    print(f"the model covers of the 800x600 view: min {values.min():.1%}, mean "
+          f"{values.mean():.1%}; " + ", ".join(f"{k} {v:.1%}" for k, v in shares.items()))
+    assert values.min() >= 0.30, shares
     browser.drain()
     assert browser.errors == []
 

@@ -143,6 +143,8 @@ class SceneInfo:
         view: The view name.
         necks: Per solid run: the neck's rings (scene path of the link, radius, x, z [m]) and
             colour, lofted by the page's script.
+        track: The view's window over the frames (:class:`pinneck.viz.tracking.Track`), or
+            ``None`` without shapes.
     """
 
     animation: Animation
@@ -153,6 +155,7 @@ class SceneInfo:
     head_scale_g: float
     view: str
     necks: list[dict] | None = None
+    track: object | None = None
 
 
 def _line_material(color: int) -> g.LineBasicMaterial:
@@ -230,8 +233,9 @@ def build_scene(
         What was drawn (for the page's controls and colours).
     """
     from pinneck.viz.anatomy import anatomy as make_anatomy
-    from pinneck.viz.framing import choose_view, event_frame
+    from pinneck.viz.framing import choose_view
     from pinneck.viz.loads import head_scale_g, run_loads
+    from pinneck.viz.tracking import event_track
 
     vis[ROOT].delete()
     dt = float(times[1] - times[0]) if len(times) > 1 else 1.0
@@ -240,7 +244,7 @@ def build_scene(
     coloured: list[tuple[str, str]] = []
     necks: list[dict] = []
     series: dict[str, np.ndarray] = {}
-    frame = None
+    track = None
     main_loads = None
     for index, placed in enumerate(runs):
         base = f"{ROOT}/{node_name(index, placed.run)}"
@@ -270,8 +274,9 @@ def build_scene(
                 series[f"{index}:{joint}"] = np.interp(times, loads.time, ratio)
             if loads.head_g is not None:
                 series[f"{index}:head"] = np.interp(times, loads.time, loads.head_g)
-        if frame is None and parts:
-            frame = event_frame(parts, poses, chosen)
+        moving = track is None and bool(parts)
+        if moving:  # the first run with shapes sets the window; it moves with the event
+            track = event_track(parts, poses, chosen, times, aspect=ASPECT, reserve=BAR_SHARE)
         for link, link_pose in poses.items():
             vis[f"{base}/{link}"].set_transform(link_pose[0])
         path = head_path(placed.run, follow=placed.follow)
@@ -288,14 +293,14 @@ def build_scene(
                     at[f"{base}/{link}"].set_transform(link_pose[i])
                 if reference is not None:
                     at[f"{base}/reference_head"].set_transform(reference[i])
+                if moving and track is not None and track.followed:
+                    at[ROOT].set_transform(_translation(-track.centres[i]))
     scale = head_scale_g([main_loads]) if main_loads is not None else 10.0
-    if frame is not None:
-        width, height = frame.fit(ASPECT, reserve=BAR_SHARE)
-        # Spare width goes to the right, where the page's legend is; the frame sits above the
-        # control bar (the head at its lowest is not under it).
-        centre = (frame.centre + 0.5 * (width - frame.width) * np.asarray(chosen.right)
-                  - 0.5 * BAR_SHARE * height * np.asarray(chosen.up))
-        frame_view(vis, centre, 2.0, direction=chosen.toward, ortho=(width, height))
+    if track is not None:
+        # Spare width goes to the right, where the page's legend is; the window sits above the
+        # control bar (the head at its lowest is not under it) and follows the event.
+        frame_view(vis, track.centres[0], 2.0, direction=chosen.toward,
+                   ortho=(track.width, track.height))
     else:
         centre = np.array([0.0, 0.0, 0.3])
         spread = max(float(np.linalg.norm(p.offset)) for p in runs)
@@ -305,4 +310,5 @@ def build_scene(
     vis["/Background"].set_property("bottom_color", [0.86, 0.88, 0.91])
     vis["/Axes"].set_property("visible", False)
     vis.set_animation(animation, play=play, repetitions=repetitions)
-    return SceneInfo(animation, times, coloured, series, main_loads, scale, chosen.name, necks)
+    return SceneInfo(animation, times, coloured, series, main_loads, scale, chosen.name, necks,
+                     track)

@@ -19,12 +19,13 @@ from PIL import Image, ImageDraw
 
 from pinneck.exceptions import InputError, PinneckError
 from pinneck.viz.anatomy import anatomy
-from pinneck.viz.framing import choose_view, event_frame
+from pinneck.viz.framing import choose_view
 from pinneck.viz.loads import HEAD_STOPS, RATIO_MAX, RATIO_STOPS, colormap, head_scale_g, run_loads
 from pinneck.viz.motion import frame_times, head_path, link_poses
 from pinneck.viz.poses import motion_start
 from pinneck.viz.render2d import Drawable
 from pinneck.viz.results import load_run
+from pinneck.viz.tracking import Track, event_track
 from pinneck.viz.urdf_visuals import load_visuals
 
 FORMATS = (".mp4", ".gif")
@@ -75,22 +76,25 @@ def render_frames(directory: str | os.PathLike[str], *, speed: float = 0.05, fps
     start = float(run.time[0]) if whole else motion_start(run)
     n = int(np.floor((float(run.time[-1]) - start) / speed * fps)) + 1
     times = start + np.arange(n) * speed / fps
-    frame = event_frame(parts, link_poses(run, model, frame_times([run], None), "t1"), chosen)
+    fine = frame_times([run], None)
+    track = event_track(parts, link_poses(run, model, fine, "t1"), chosen, fine,
+                        aspect=width / height)
+    if track is None:  # nothing drawable: a still 0.6 m tall window at the origin
+        track = Track(fine, np.zeros((len(fine), 3)), 0.6 * width / height, 0.6, 0.0, ())
     poses = link_poses(run, model, times, "t1")
     drawable = Drawable(parts)
     scale = head_scale_g([loads])
     path = head_path(run, follow="t1")
-    w, h = frame.fit(width / height)
-    mid = np.array([frame.centre @ np.asarray(chosen.right), frame.centre @ np.asarray(chosen.up)])
-    mid[0] += 0.5 * (w - frame.width)  # spare width to the right, as in the replay
+    w, h = track.width, track.height  # the replay's window (spare width to the right)
     ss = SUPERSAMPLE
     px = ss * width / w  # pixels per metre
 
-    def to_px(screen: np.ndarray) -> np.ndarray:
+    def to_px(screen: np.ndarray, t: float) -> np.ndarray:
+        mid = chosen.project(track.centre_at(t))  # the window follows the event
         return np.stack([(screen[..., 0] - mid[0] + w / 2) * px,
                          (mid[1] + h / 2 - screen[..., 1]) * px], axis=-1)
 
-    trail = None if path is None else [tuple(p) for p in to_px(chosen.project(path))]
+    trail = None if path is None else chosen.project(path)
     font = _font(14 * ss)
     small = _font(10 * ss)
     caption = (f"{run.label}, {chosen.name} view, {speed:g}x real time",
@@ -109,14 +113,14 @@ def render_frames(directory: str | os.PathLike[str], *, speed: float = 0.05, fps
         tris, rgba, depth = drawable.polygons({link: q[i] for link, q in poses.items()},
                                               chosen, colors)
         order = np.argsort(depth)
-        pts = to_px(tris[order]).reshape(-1, 6).tolist()
+        pts = to_px(tris[order], t).reshape(-1, 6).tolist()
         fill = [tuple(c) for c in np.round(rgba[order] * 255).astype(int).tolist()]
         image = Image.new("RGB", (ss * width, ss * height), (255, 255, 255))
         pen = ImageDraw.Draw(image, "RGBA")  # blends the translucent neck
         for tri, colour in zip(pts, fill, strict=True):
             pen.polygon(tri, fill=colour)
         if trail is not None:
-            pen.line(trail, fill=(214, 39, 40), width=2 * ss)
+            pen.line([tuple(p) for p in to_px(trail, t)], fill=(214, 39, 40), width=2 * ss)
         pen.text((ss * (width - 10), ss * 8), f"{t * 1e3:6.1f} ms", fill=(0, 0, 0), font=font,
                  anchor="ra")
         for row, text in enumerate(caption):
