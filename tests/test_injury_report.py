@@ -89,7 +89,8 @@ def test_cli_writes_json_and_prints_the_table(tmp_path: Path,
         assert entry["channels"] and entry["points"] and entry["citation"]
     assert c["HIC15"]["uses"] == "head kinematics" and c["Nij"]["uses"] == "joint loads"
     assert report["schema"] == 2 and report["run"] == str(tmp_path)
-    margins = {(m["component"], m["direction"]): m for m in report["joint_load_margins"]}
+    margins = {(m["component"], m["direction"]): m for m in report["joint_load_margins"]
+               if m["joint"] == "c1_head"}
     # 3403 N of tension against FMVSS 208's 4170 N
     assert margins[("force_z", "tension")]["margin"] == pytest.approx(3403.0 / 4170.0)
     assert margins[("moment_y", "extension")]["margin"] == pytest.approx(67.5 / 57.0)
@@ -138,7 +139,9 @@ def test_missing_channels_are_reported_not_computed(tmp_path: Path,
                                    "head.angvel.z")
     assert c["Nij"]["status"] == "not computed: missing channel c1_head.force.z"
     assert c["Nkm"]["status"] == "computed"  # uses force.x and moment.y only
-    tension = [m for m in report["joint_load_margins"] if m["component"] == "force_z"]
+    tension = [m for m in report["joint_load_margins"]
+               if m["component"] == "force_z" and m["joint"] == "c1_head"]
+    assert tension
     assert all(m["status"] == "not computed: missing channel c1_head.force.z" for m in tension)
     assert "not computed: missing channel c1_head.force.z" in capsys.readouterr().out
 
@@ -155,7 +158,7 @@ def test_a_resting_head_loads_the_neck_in_compression(tmp_path: Path) -> None:
     assert report["criteria"]["Nij"]["mode"] == "NCF"  # My = 0 counts as flexion
     assert report["criteria"]["Nij"]["value"] == pytest.approx(43.0 / 6160.0)
     margins = {m["direction"]: m for m in report["joint_load_margins"]
-               if m["component"] == "force_z"}
+               if m["component"] == "force_z" and m["joint"] == "c1_head"}
     assert margins["compression"]["peak"] == pytest.approx(43.0)
     assert margins["tension"]["peak"] == 0.0
 

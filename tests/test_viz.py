@@ -219,8 +219,11 @@ def test_replay_html_sends_geometry_once(runs, replay_page):
     assert all(c["object"]["geometries"][0]["type"] == "BufferGeometry" for c in meshes)
     (animation,) = [c for c in commands if c["type"] == "set_animation"]
     clips = animation["animations"]
-    assert len(clips) == 10  # 9 links and the NBDL subject's head axis
-    assert clips[-1]["path"].endswith("/reference_head")
+    # 9 links, the NBDL subject's head axis and the view's window (the scene root moves so
+    # that the window follows the event, pinneck.viz.tracking)
+    assert len(clips) == 11
+    assert clips[-2]["path"].endswith("/reference_head")
+    assert clips[-1]["path"] == "/meshcat/pinneck"
     for clip in clips:
         assert clip["clip"]["fps"] == pytest.approx(0.1 / 0.001)
         tracks = {t["name"]: t for t in clip["clip"]["tracks"]}

@@ -157,21 +157,23 @@ def test_main_replay_is_small(main_replay):
 
 
 #: The head's projected box in page pixels [[left, top], [right, bottom]], from every vertex of
-#: the head's mesh as the page's camera projects it.
-HEAD_BOX = """(function () {
+#: the head's mesh as the page's camera projects it, and how many of them fall in the legend.
+HEAD_BOX = """(function (key) {
   var D = JSON.parse(document.getElementById('pinneck-data').textContent);
   var c = D.coloured.find(c => c[1].endsWith(':head'));
   var o = viewer.scene_tree.find(['meshcat'].concat(c[0].split('/')).concat(['<object>'])).object;
   viewer.scene.updateMatrixWorld(true);
   var p = o.geometry.attributes.position, v = o.position.clone();
   var w = window.innerWidth, h = window.innerHeight, lo = [1e9, 1e9], hi = [-1e9, -1e9];
+  var under = 0, r = key.getBoundingClientRect();
   for (var i = 0; i < p.count; i++) {
     v.fromBufferAttribute(p, i).applyMatrix4(o.matrixWorld).project(viewer.camera);
     var x = (v.x + 1) / 2 * w, y = (1 - v.y) / 2 * h;
     lo = [Math.min(lo[0], x), Math.min(lo[1], y)]; hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
+    if (x > r.left && x < r.right && y > r.top && y < r.bottom) under++;
   }
-  return [lo, hi];
-})()"""
+  return [lo, hi, under];
+})(document.getElementById('pinneck-key'))"""
 RECT = ("(function (e) {{ var r = e.getBoundingClientRect(); return [r.left, r.top, r.right, "
         "r.bottom]; }})(document.getElementById('{}'))")
 
@@ -203,13 +205,11 @@ def test_main_replay_fills_the_view(browser, main_replay, shots):
             time.sleep(0.3)
         now = browser.js(TIME)
         drawn = browser.screenshot(shots / f"main_replay_{now:.0f}ms.png")
-        (left, top), (right, bottom) = browser.js(HEAD_BOX)
+        (left, top), (right, bottom), under = browser.js(HEAD_BOX)
         assert left >= 0 and top >= 0 and right <= 800 and bottom <= bar[1], (
             f"the head leaves the view at {now} ms: {left:.0f}-{right:.0f} x "
             f"{top:.0f}-{bottom:.0f} px (bar from {bar[1]:.0f} px)")
-        assert right <= key[0] or top >= key[3], (
-            f"the head is under the legend at {now} ms: right {right:.0f}, top {top:.0f} px; "
-            f"legend {key}")
+        assert under == 0, f"{under} head vertices under the legend {key} at {now} ms"
         browser.js(HIDE.format("false"))
         time.sleep(0.3)
         empty = browser.screenshot(shots / f"main_replay_{now:.0f}ms_background.png")
@@ -252,10 +252,11 @@ def test_main_replay_controls_and_load_colours(browser, main_replay, main_job):
     paused = browser.js(TIME)
     time.sleep(0.4)
     assert browser.js(TIME) == paused
-    condyle = ("(function () { var c = JSON.parse(document.getElementById('pinneck-data')"
-               ".textContent).coloured.find(c => c[1].endsWith('c1_head')); return viewer"
-               ".scene_tree.find(['meshcat'].concat(c[0].split('/')).concat(['<object>']))"
-               ".object.material.color.toArray(); })()")
+    colour_of = ("(function () {{ var c = JSON.parse(document.getElementById('pinneck-data')"
+                 ".textContent).coloured.find(c => c[1].endsWith(':{}')); return viewer"
+                 ".scene_tree.find(['meshcat'].concat(c[0].split('/')).concat(['<object>']))"
+                 ".object.material.color.toArray(); }})()")
+    condyle, disc = colour_of.format("c1_head"), colour_of.format("c2_c1")
 
     def scrub(ms: float) -> None:
         browser.js(f"var s = document.getElementById('pinneck-scrub'); s.value = {ms}; "
@@ -264,7 +265,7 @@ def test_main_replay_controls_and_load_colours(browser, main_replay, main_job):
 
     scrub(10.0)
     assert browser.js(TIME) == pytest.approx(10.0, abs=1.1)
-    quiet = browser.js(condyle)
+    quiet, quiet_disc = browser.js(condyle), browser.js(disc)
     # the largest C1-head margin of pinneck injury on the main job (about 0.45 of a tolerance
     # on the validated NBDL 1635 case)
     peak = max((m for m in read_injury(main_job.folder).joint_load_margins
@@ -275,11 +276,23 @@ def test_main_replay_controls_and_load_colours(browser, main_replay, main_job):
     assert browser.js(TIME) == pytest.approx(1e3 * peak["time_s"], abs=1.1)
     loaded = browser.js(condyle)
     assert loaded[2] < quiet[2] - 0.3, f"condyles not coloured by load: {quiet} -> {loaded}"
+    # the C1-C2 disc at its peak tension: about 0.29 of the whole neck's 3373 N (Yoganandan
+    # 1996, the bundled table) in the main job, a third of the way from grey to red
+    tension = next(m for m in read_injury(main_job.folder).joint_load_margins
+                   if m["joint"] == "c2_c1" and m["direction"] == "tension")
+    assert tension["margin"] > 0.2
+    scrub(1e3 * tension["time_s"])
+    loaded_disc = browser.js(disc)
+    assert loaded_disc[2] < quiet_disc[2] - 0.2, f"disc not coloured: {quiet_disc} -> {loaded_disc}"
     browser.js("var s = document.getElementById('pinneck-speed'); s.value = '0.1'; "
                "s.dispatchEvent(new Event('change'));")
     assert browser.js("viewer.animator.mixer.timeScale") == pytest.approx(2.0)
     legend = browser.js("document.getElementById('pinneck-key').textContent")
-    assert "occipital condyles" in legend and "Head resultant acceleration" in legend
+    assert "condyles C0-C1" in legend and "Head acceleration" in legend
+    # every joint drawn has a tolerance of the bundled table (axial force below C1), so no
+    # joint is said to be grey; below C1 the table has axial-force limits only
+    assert "no tolerance" not in legend
+    assert "limits of force_z at C1-C2, C2-C3, C3-C4, C4-C5, C5-C6, C6-C7, C7-T1" in legend
     browser.drain()
     assert browser.errors == []
 

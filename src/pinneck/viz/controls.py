@@ -28,12 +28,16 @@ _CSS = """
 #pinneck-time { font-variant-numeric: tabular-nums; width: 78px; text-align: right; }
 #pinneck-key { position: absolute; right: 8px; top: 26px; padding: 5px 7px;
   font: 11px sans-serif; color: #222; background: rgba(255, 255, 255, 0.8);
-  border: 1px solid #ccc; border-radius: 4px; width: 190px; }
-#pinneck-key .bar { height: 9px; width: 186px; border: 1px solid #999; }
-#pinneck-key .ticks { display: flex; justify-content: space-between; width: 188px;
+  border: 1px solid #ccc; border-radius: 4px; width: 150px; max-height: 540px;
+  overflow-y: auto; }
+#pinneck-key .bar { height: 8px; width: 146px; border: 1px solid #999; }
+#pinneck-key .ticks { display: flex; justify-content: space-between; width: 148px;
   font-size: 10px; }
 #pinneck-key p { margin: 3px 0; }
-#pinneck-legend { bottom: 44px !important; left: auto !important; right: 8px; width: 190px;
+#pinneck-key details { margin: 3px 0; }
+#pinneck-key table { border-collapse: collapse; font-size: 10px; }
+#pinneck-key td { padding: 0 3px 0 0; }
+#pinneck-legend { bottom: 44px !important; left: auto !important; right: 8px; width: 150px;
   font-size: 11px !important; }  /* in the strip before the face, not over the torso */
 """
 
@@ -168,6 +172,59 @@ _SCRIPT = """
 """
 
 
+def joint_label(joint: str) -> str:
+    """A joint's level as anatomists name it: ``c7_c6`` -> ``C6-C7``, ``c1_head`` -> ``C0-C1``."""
+    lower, _, upper = joint.partition("_")
+    names = {"head": "C0", "torso": "T1"}
+    a, b = (names.get(n, n.upper()) for n in (upper, lower))
+    return f"{a}-{b}"
+
+
+def load_key(loads: object, coloured: list[str]) -> tuple[list[str], str]:
+    """Legend lines of the load colours: the largest ratio; and, folded, every joint's peak.
+
+    Args:
+        loads: The main run's :class:`pinneck.viz.loads.Loads`.
+        coloured: Series keys of the coloured parts (``"0:c7_c6"``); those of joints without a
+            tolerance are named as drawn in grey.
+
+    Returns:
+        The lines shown and the HTML folded under "more" (every joint's peak, the limits
+        tabulated, the table's file).
+    """
+    peaks = loads.peaks  # type: ignore[attr-defined]
+    components = loads.components  # type: ignore[attr-defined]
+    out = []
+    if peaks:
+        joint, (peak, when, what) = max(peaks.items(), key=lambda kv: kv[1][0])
+        where = "condyles" if joint.endswith("_head") else "disc"
+        out.append(f"<p>peak {peak:.2f}: {where} {joint_label(joint)}<br>{html.escape(what)}, "
+                   f"{when * 1e3:.0f} ms</p>")
+    joints = dict.fromkeys(k.split(":", 1)[1] for k in coloured if not k.endswith(":head"))
+    missing = [joint_label(j) for j in joints if j not in components]
+    if missing:
+        out.append(f"<p>grey, no tolerance: {html.escape(', '.join(missing))}</p>")
+    groups: dict[tuple[str, ...], list[str]] = {}
+    for j, comps in components.items():
+        groups.setdefault(tuple(comps), []).append(joint_label(j))
+    rows = "".join(f"<tr><td>{joint_label(j)}</td><td>{p:.2f}</td><td>{html.escape(w)}</td>"
+                   f"<td>{t * 1e3:.0f}&nbsp;ms</td></tr>" for j, (p, t, w) in peaks.items())
+    tabulated = "".join(f"<p>limits of {html.escape(', '.join(c))} at "
+                        f"{html.escape(', '.join(js))}</p>" for c, js in groups.items())
+    source = html.escape(loads.source)  # type: ignore[attr-defined]
+    folded = (f"<p>every joint's peak / tolerance:</p><table>{rows}</table>{tabulated}"
+              f"<p>sources in {source}</p>")
+    return out, folded
+
+
+def _note(text: str) -> str:
+    colour, _, rest = text.partition(" ")
+    if len(colour) == 7 and colour.startswith("#") and rest:
+        swatch = f'<span style="color: {html.escape(colour)}">&#9644;&#9644;</span> '
+        return f"<p>{swatch}{html.escape(rest)}</p>"
+    return f"<p>{html.escape(text)}</p>"
+
+
 def _bar(stops: tuple, n: int = 12) -> str:
     colors = lut(stops, n)
     css = ", ".join(f"rgb({int(r * 255)},{int(g * 255)},{int(b * 255)})" for r, g, b in colors)
@@ -189,7 +246,8 @@ def controls_html(info: object, *, speed: float, notes: list[str]) -> str:
     Args:
         info: The :class:`pinneck.viz.scene.SceneInfo` of the page.
         speed: Playback speed the animation was written with (relative to real time).
-        notes: Lines for the legend (what the lines and ghosts are), plain text.
+        notes: Lines for the legend (what the lines and ghosts are), plain text; one that
+            starts with a colour ``"#rrggbb "`` gets a swatch of it.
 
     Returns:
         HTML to put after the viewer's script.
@@ -214,17 +272,18 @@ def controls_html(info: object, *, speed: float, notes: list[str]) -> str:
     default = min(SPEEDS, key=lambda s: abs(s - speed))
     options = "".join(f'<option value="{s:g}"{" selected" if s == default else ""}>{s:g}x</option>'
                       for s in SPEEDS)
-    key = ["<p><b>Load / tolerance</b> (joint loads as <code>pinneck injury</code>)</p>",
-           _bar(RATIO_STOPS), _ticks(["0", "0.5", "1", "&ge;1.5"])]
+    key = ["<p><b>Load / tolerance</b></p>", _bar(RATIO_STOPS),
+           _ticks(["0", "0.5", "1", "&ge;1.5"])]
+    folded = ""
     if loads is not None:
-        for joint, (peak, when, what) in loads.peaks.items():
-            where = "occipital condyles" if joint.endswith("_head") else f"disc {joint}"
-            key.append(f"<p>{html.escape(where)} ({html.escape(joint)}): peak "
-                       f"{peak:.2f} ({html.escape(what)}, {when * 1e3:.0f} ms)</p>")
-        key.append(f'<p>grey: no tolerance in {html.escape(loads.source)}</p>')
-    key += ["<p><b>Head resultant acceleration</b> [g]</p>", _bar(HEAD_STOPS),
+        shown, folded = load_key(loads, [j for _, j in info.coloured])  # type: ignore[attr-defined]
+        key += shown
+    key += ["<p><b>Head acceleration</b> [g]</p>", _bar(HEAD_STOPS),
             _ticks(["0", f"{scale / 2:g}", f"{scale:g}"])]
-    key += [f"<p>{html.escape(n)}</p>" for n in notes]
+    key += [_note(n) for n in notes if n.startswith("#")]
+    key.append("<details><summary>more</summary>" + "".join(_note(n) for n in notes
+                                                           if not n.startswith("#"))
+               + folded + "</details>")
     return (f"<style>{_CSS}</style>\n"
             f'<div id="pinneck-key">{"".join(key)}</div>\n'
             '<div id="pinneck-bar"><button id="pinneck-play">pause</button>'

@@ -40,6 +40,7 @@ class Loads:
         peaks: Joint name -> (peak ratio, time [s], "component direction") as ``pinneck injury``.
         head_g: Head mass-centre resultant acceleration at each time [g], or ``None``.
         source: The tolerance table's file.
+        components: Joint name -> the load components it has a tolerance of (and channels).
     """
 
     time: np.ndarray
@@ -47,6 +48,7 @@ class Loads:
     peaks: dict[str, tuple[float, float, str]]
     head_g: np.ndarray | None
     source: str
+    components: dict[str, tuple[str, ...]]
 
 
 def run_loads(run: Run, table: ToleranceTable | None = None) -> Loads:
@@ -61,6 +63,7 @@ def run_loads(run: Run, table: ToleranceTable | None = None) -> Loads:
     entries = [(tol, f"{tol.joint}.{tol.component.replace('_', '.')}") for tol in table.entries]
     names = list(dict.fromkeys(n for _, n in entries if run.has(n)))
     ratios: dict[str, np.ndarray] = {}
+    components: dict[str, tuple[str, ...]] = {}
     series: dict[str, dict[str, np.ndarray]] = {}
     time = run.time
     with warnings.catch_warnings():
@@ -72,6 +75,9 @@ def run_loads(run: Run, table: ToleranceTable | None = None) -> Loads:
                     continue
                 x = -data[:, names.index(name)]  # SAE J211/1: the load on the lower body
                 series.setdefault(tol.joint, {})[tol.component] = x
+                comps = components.setdefault(tol.joint, ())
+                if tol.component not in comps:
+                    components[tol.joint] = (*comps, tol.component)
                 for sign, limit in ((1.0, tol.positive), (-1.0, tol.negative)):
                     if limit is not None:
                         r = np.maximum(sign * x, 0.0) / limit
@@ -89,7 +95,7 @@ def run_loads(run: Run, table: ToleranceTable | None = None) -> Loads:
     for m in joint_load_margins(time, series, table):
         if m.margin is not None and m.margin >= peaks.get(m.joint, (-1.0, 0.0, ""))[0]:
             peaks[m.joint] = (m.margin, float(m.time_s or 0.0), f"{m.component} {m.direction}")
-    return Loads(time, ratios, peaks, head_g, table.source)
+    return Loads(time, ratios, peaks, head_g, table.source, components)
 
 
 def head_scale_g(loads: list[Loads]) -> float:

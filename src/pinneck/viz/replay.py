@@ -150,21 +150,22 @@ def _legend(placed: list, speed: float, layout: str) -> str:
 
 
 def _notes(placed: list, info: object) -> list[str]:
-    """Legend lines: the view, the lines drawn, the ghosts."""
+    """Legend lines: the view, the lines drawn, the ghosts (``"#rrggbb text"``: a swatch)."""
     from pinneck.viz.scene import PATH_COLORS
     from pinneck.viz.subject import load_subject
 
-    side = {"sagittal": "sagittal view (from the right, face to the right)",
-            "frontal": "frontal view (from the front, the subject's left to the right)"}
+    side = {"sagittal": "sagittal view, from the right", "frontal": "frontal view, from the front"}
     view = str(info.view)  # type: ignore[attr-defined]
     notes = [side.get(view, view)]
     for k, p in enumerate(placed):
         colour = f"#{PATH_COLORS[k % len(PATH_COLORS)]:06x}"
-        what = "ghost, grey" if p.opacity < 1 else "solid"
-        notes.append(f"{p.run.label} ({what}): head mass-centre path {colour}")
+        what = f": {p.run.label}" + (" (ghost)" if p.opacity < 1 else "") if k else ""
+        notes.append(f"{colour} head path{what}")
     subject = load_subject(placed[0].run) if placed else None
     if subject is not None:
-        notes.append(f"head axis: model #d62728, {subject.label} #333333 (its head rotation)")
+        notes.append(f"#333333 head axis: {subject.label}")
+        notes.append(f"head axes: the model's (red) and {subject.label}'s (dark grey, turned "
+                     "by its measured head rotation), through the model's head mass centre")
     return notes
 
 
