@@ -317,3 +317,109 @@ def test_report_cursor_follows_the_replay(browser, main_job, tmp_path):
     assert positions[1] > positions[0] + 20.0  # percent of the figure's width
     browser.drain()
     assert browser.errors == []
+
+
+# ------------------------------------------------ the live viewer (pinneck replay DIR)
+
+COLOUR_OF = ("(function () {{ var c = JSON.parse('{coloured}')"
+             ".find(c => c[1].endsWith(':{joint}')); return viewer.scene_tree"
+             ".find(['meshcat'].concat(c[0].split('/'))"
+             ".concat(['<object>'])).object.material.color.toArray(); }})()")
+
+
+def _seek(browser, ms: float, speed: float = 0.05) -> None:
+    clip = ms / 1e3 / speed
+    browser.js(f"viewer.animator.pause(); viewer.animator.seek({clip}); "
+               f"viewer.animator.display_progress({clip});")
+    time.sleep(0.4)
+
+
+def test_colour_tracks_colour_meshcats_own_page(browser, main_job, tmp_path):
+    """The load colours carried by the animation (a meshcat server the user runs, whose page
+    has no pinneck script): meshcat's own animation controls play them with the motion."""
+    import json
+
+    from pinneck.viz.replay import LOOP, _prepare
+    from pinneck.viz.scene import build_scene
+    from pinneck.viz.static import static_visualizer
+
+    placed, times = _prepare([main_job.folder], "overlay", 0.45, 0.35, None, 0.05, None, "t1")
+    vis = static_visualizer("meshcat's page")
+    info = build_scene(vis, placed, times, speed=0.05, repetitions=LOOP, colour_tracks=True)
+    page = tmp_path / "tracks.html"
+    page.write_text(vis.static_html(), encoding="utf-8")  # no pinneck-data, no page script
+    browser.errors.clear()
+    browser.viewport(800, 600)
+    browser.open(page.resolve().as_uri())
+    browser.wait_js("typeof viewer !== 'undefined' && viewer.animator.actions.length > 0")
+    assert browser.js("document.getElementById('pinneck-data') === null")
+    condyle = COLOUR_OF.format(coloured=json.dumps(info.coloured), joint="c1_head")
+    peak = max((m for m in read_injury(main_job.folder).joint_load_margins
+                if m["joint"] == "c1_head" and m["margin"] is not None), key=lambda m: m["margin"])
+    _seek(browser, 10.0)
+    quiet = browser.js(condyle)
+    _seek(browser, 1e3 * peak["time_s"])
+    loaded = browser.js(condyle)
+    assert loaded[2] < quiet[2] - 0.3, f"condyles not coloured by the animation: {quiet} {loaded}"
+    browser.drain()
+    assert browser.errors == []
+
+
+def test_live_viewer_serves_the_page_controls_and_colours(browser, main_job, shots):
+    """``pinneck replay DIR`` (the server it starts) serves meshcat's viewer with the replay
+    page's legend, control bar and load colours."""
+    import signal
+    import subprocess
+    import sys
+
+    src = Path(__file__).resolve().parents[1] / "src"
+    proc = subprocess.Popen([sys.executable, "-m", "pinneck.cli", "replay", str(main_job.folder)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            env={**os.environ, "PYTHONPATH": str(src)})
+    try:
+        url = None
+        deadline = time.monotonic() + 120.0
+        assert proc.stdout is not None
+        while url is None and time.monotonic() < deadline:
+            line = proc.stdout.readline().decode()
+            if "press Ctrl-C to stop" in line:
+                url = line.split("viewer at ", 1)[1].split(" - press", 1)[0].strip()
+            elif not line and proc.poll() is not None:
+                break
+        assert url, "pinneck replay did not print its viewer's URL"
+        browser.errors.clear()
+        browser.viewport(800, 600)
+        browser.open(url)
+        browser.wait_js(READY)
+        browser.wait_js(f"{TIME} > 0")
+        key = browser.js("document.getElementById('pinneck-key').textContent")
+        assert "Load / tolerance" in key and "Head acceleration" in key
+        browser.js("document.getElementById('pinneck-play').click()")
+        time.sleep(0.3)
+        assert not browser.js("viewer.animator.playing")
+        coloured = browser.js("document.getElementById('pinneck-data').textContent")
+        import json
+
+        condyle = COLOUR_OF.format(coloured=json.dumps(json.loads(coloured)["coloured"]),
+                                   joint="c1_head")
+        peak = max((m for m in read_injury(main_job.folder).joint_load_margins
+                    if m["joint"] == "c1_head" and m["margin"] is not None),
+                   key=lambda m: m["margin"])
+        for ms, name in ((10.0, "quiet"), (1e3 * peak["time_s"], "loaded")):
+            browser.js(f"var s = document.getElementById('pinneck-scrub'); s.value = {ms}; "
+                       "s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change'));")
+            time.sleep(0.4)
+            assert browser.js(TIME) == pytest.approx(ms, abs=1.1)
+            if name == "quiet":
+                quiet = browser.js(condyle)
+        loaded = browser.js(condyle)
+        assert loaded[2] < quiet[2] - 0.3, f"condyles not coloured: {quiet} -> {loaded}"
+        browser.screenshot(shots / "live_viewer.png")
+        browser.drain()
+        assert browser.errors == []
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGTERM)
+            proc.wait(timeout=30)
+        if proc.stdout is not None:
+            proc.stdout.close()

@@ -12,6 +12,7 @@ model by its loads (:mod:`pinneck.viz.controls`); meshcat's own panel (time in p
 
 from __future__ import annotations
 
+import html
 import time
 import webbrowser
 from collections.abc import Sequence
@@ -249,8 +250,10 @@ def serve_replay(
         **changes: Single options changed by name (``speed=0.1``...).
 
     Returns:
-        The viewer URL (meshcat's own controls; the load colours and the page's controls are
-        in the ``--html`` file only).
+        The viewer URL. The server started here serves the ``--html`` page's legend, control
+        bar and load colours with meshcat's viewer; with ``zmq_url`` (a server the user runs)
+        the page is meshcat's own, with its own animation controls and the load colours
+        carried by the animation (:mod:`pinneck.viz.colour_tracks`).
 
     Raises:
         MeshcatMissingError: meshcat is not installed.
@@ -263,10 +266,23 @@ def serve_replay(
     opts = ReplayOptions.of(options, **changes)
     placed, times = _prepare([directory, *compare], opts)
 
-    def show(url_zmq: str) -> str:
+    def show(url_zmq: str, own: bool) -> str:
         vis = meshcat.Visualizer(zmq_url=url_zmq)
-        build_scene(vis, placed, times, speed=opts.speed, repetitions=opts.repetitions or LOOP,
-                    view=opts.view, anatomy=opts.anatomy)
+        info = build_scene(vis, placed, times, speed=opts.speed,
+                           repetitions=opts.repetitions or LOOP, view=opts.view,
+                           anatomy=opts.anatomy, colour_tracks=True)
+        if own:  # the server started here serves the page's controls too
+            from pinneck.viz.controls import controls_html
+            from pinneck.viz.meshcat_server import PAGE_COMMAND
+
+            legend = html.escape(_legend(placed, opts.speed, opts.layout))
+            extra = (f'<div id="pinneck-legend" style="position: absolute; padding: 4px 8px; '
+                     f'font: 12px sans-serif; color: #fff; background: rgba(0, 0, 0, 0.45); '
+                     f'border-radius: 4px;">{legend}</div>'
+                     + controls_html(info, speed=opts.speed, notes=_notes(placed, info)))
+            socket = vis.window.zmq_socket
+            socket.send_multipart([PAGE_COMMAND.encode(), b"", extra.encode("utf-8")])
+            socket.recv()
         url = vis.url()
         print(f"pinneck replay: {_legend(placed, opts.speed, opts.layout)}")
         if open_browser:
@@ -280,10 +296,10 @@ def serve_replay(
                 pass
         return url
 
-    if zmq_url is not None:  # a server the user runs
-        return show(zmq_url)
+    if zmq_url is not None:  # a server the user runs: meshcat's page, the colours animated
+        return show(zmq_url, own=False)
     with serving(host) as (own_zmq, web):  # ends with this command, whatever ends it
         try:
-            return show(own_zmq)
+            return show(own_zmq, own=True)
         except Stopped:  # a signal while the scene was being sent
             return web

@@ -215,6 +215,7 @@ def build_scene(
     play: bool = True,
     anatomy: bool = True,
     view: str = "auto",
+    colour_tracks: bool = False,
 ) -> SceneInfo:
     """Send the runs' geometry once, their motion as one animation, and the head paths.
 
@@ -228,6 +229,8 @@ def build_scene(
         anatomy: Draw the anatomical shapes (:mod:`pinneck.viz.anatomy`) instead of the URDF
             visuals of the links they know.
         view: ``"auto"``, ``"sagittal"`` or ``"frontal"`` (see :mod:`pinneck.viz.framing`).
+        colour_tracks: Also put the load colours in the animation (:mod:`.colour_tracks`), for
+            a viewer without the replay page's script.
 
     Returns:
         What was drawn (for the page's controls and colours).
@@ -309,6 +312,10 @@ def build_scene(
     vis["/Background"].set_property("top_color", [1.0, 1.0, 1.0])
     vis["/Background"].set_property("bottom_color", [0.86, 0.88, 0.91])
     vis["/Axes"].set_property("visible", False)
+    if colour_tracks:  # a viewer without the page's script: the colours in the animation
+        from pinneck.viz.colour_tracks import add_colour_tracks
+
+        add_colour_tracks(animation, vis, coloured, series, scale)
     vis.set_animation(animation, play=play, repetitions=repetitions)
     return SceneInfo(animation, times, coloured, series, main_loads, scale, chosen.name, necks,
                      track)

@@ -94,8 +94,14 @@ class StaticWindow:
                 self.tree = SceneTree()
 
     def commands(self) -> list[bytes]:
-        """The recorded commands in replay order (packed msgpack)."""
+        """The recorded commands in replay order (packed msgpack), the animations last.
+
+        An animation binds its tracks to the objects at its paths when it arrives, so it comes
+        after every object: a track on a mesh (the load colours of
+        :mod:`pinneck.viz.colour_tracks`) sent before the mesh would bind to a placeholder.
+        """
         out: list[bytes] = []
+        animations: list[bytes] = []
         for node in walk(self.tree):
             if node.object is not None:
                 out.append(node.object)
@@ -103,8 +109,8 @@ class StaticWindow:
             if node.transform is not None:
                 out.append(node.transform)
             if node.animation is not None:
-                out.append(node.animation)
-        return out
+                animations.append(node.animation)
+        return out + animations
 
     def get_scene(self) -> str:
         """The self-contained HTML page of the recorded scene."""

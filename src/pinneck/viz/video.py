@@ -98,7 +98,7 @@ def render_frames(directory: str | os.PathLike[str], *, speed: float = 0.05, fps
     font = _font(14 * ss)
     small = _font(10 * ss)
     caption = (f"{run.label}, {chosen.name} view, {speed:g}x real time",
-               f"condyles: load / tolerance (red at 1); head: resultant acceleration "
+               f"condyles, discs: load / tolerance (red at 1); head: acceleration "
                f"(red at {scale:g} g)")
     coloured = {k: p for k, p in enumerate(parts) if (p.joint in loads.ratios) or p.head}
     for i, t in enumerate(times):
