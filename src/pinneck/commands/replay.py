@@ -21,13 +21,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         description=(
             "Show a results folder's motion in 3D: anatomical shapes at the model's dimensions "
             "follow the saved channels in slow motion, looping, seen from the side for frontal "
-            "and rear pulses (from the front for side pulses) and following T1, with the head "
+            "and rear pulses (from the front for side pulses), following the event, with the head "
             "mass-centre path, the NBDL subject's head path when there is one, and --compare "
             "runs as grey ghosts. --html writes one self-contained file that plays offline, "
             "with play/pause, a speed menu, a scrubber and the time in ms, the occipital "
-            "condyles (and any joint with a tolerance) coloured by load / tolerance and the "
-            "head by its resultant acceleration, and a legend. Without --html a meshcat viewer "
-            "is started and its URL printed (Ctrl-C stops it; meshcat's own controls only). "
+            "condyles and the discs (every joint with a tolerance) coloured by load / tolerance "
+            "and the head by its resultant acceleration, and a legend. Without --html a meshcat "
+            "viewer is started and its URL printed (Ctrl-C stops it): the same page, colours "
+            "and controls (with --zmq-url, meshcat's own page and controls, the colours in the "
+            "animation). "
             "Needs meshcat: pip install 'pinneck[viz]'."
         ),
     )

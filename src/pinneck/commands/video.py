@@ -29,7 +29,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         help=HELP,
         description=(
             "Draw the anatomical model as the replay shows it (sagittal view for frontal and "
-            "rear pulses, frontal for side pulses, following T1; the occipital condyles "
+            "rear pulses, frontal for side pulses, following the event; the condyles and discs "
             "coloured by load / tolerance and the head by its resultant acceleration; the head "
             "mass-centre path; the time in ms) from when the head starts to move to the end of "
             "the run, in slow motion, and encode it: MP4 (H.264) with the ffmpeg that the "
