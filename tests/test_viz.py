@@ -285,7 +285,11 @@ def _strip_ids(value):
 
 
 def test_static_export_matches_meshcat_server(runs):
-    """The serverless recorder yields the commands a real meshcat server's static_html() has."""
+    """The serverless recorder yields the commands a real meshcat server's static_html() has.
+
+    In the same order, except that the recorder puts the animation last (meshcat's server puts
+    the root's animation first), after the objects its tracks bind to.
+    """
     meshcat = pytest.importorskip("meshcat")
     from pinneck.viz.replay import ReplayOptions, _prepare
     from pinneck.viz.scene import build_scene
@@ -306,6 +310,9 @@ def test_static_export_matches_meshcat_server(runs):
     mine = static_visualizer()
     build_scene(mine, placed, times)
     ours = decode_commands(mine.static_html())
+    theirs = ([c for c in theirs if c["type"] != "set_animation"]
+              + [c for c in theirs if c["type"] == "set_animation"])
+    assert ours[-1]["type"] == "set_animation"
     assert [_strip_ids(c) for c in ours] == [_strip_ids(c) for c in theirs]
 
 

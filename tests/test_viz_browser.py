@@ -183,7 +183,7 @@ def test_main_replay_fills_the_view(browser, main_replay, shots):
 
     Issue 16 asks for at least 30 %. The view (orthographic, following T1's translation) is a
     window as tall as the model is at its tallest instant (upright: the head's top to 35 mm
-    below T1, 343 mm with the margins in the main job), not the head's whole 381 mm sweep; it
+    below T1, 340 mm with the margins in the main job), not the head's whole 381 mm sweep; it
     dips with the chin at full flexion (:mod:`pinneck.viz.tracking`). Measured in Chromium:
     30.6 % (upright, before and as the head starts to move) to 34.8 % (full flexion), mean
     32.5 % at 10 ms steps; the fixed view of the whole sweep it replaces gave 27.0 to 28.9 %

@@ -4,8 +4,10 @@ The view is sagittal (from the subject's right, the face to the right) for a fro
 pulse and frontal for a side pulse: the one that sees the head's largest excursion, chosen from
 the torso's peak acceleration along X and Y. The frame is the box, in that view, swept by the
 head (and jaw, helmet) and the neck over the whole event, every vertex at every frame (a
-subsample let the chin at maximum flexion out of the view), with the top of the torso below it,
-so the model fills as much of the view as a fixed view that follows T1 can.
+subsample let the chin at maximum flexion out of the view), with the top of the torso below it:
+the fixed frame of the pose sequence (every panel at one scale and place relative to T1). The
+replay and the video use a window as large as the model's largest instant that moves with the
+event (:mod:`pinneck.viz.tracking`), built on the same per-frame boxes (:func:`screen_boxes`).
 """
 
 from __future__ import annotations
@@ -78,23 +80,17 @@ def _hull(vertices: np.ndarray) -> np.ndarray:
         return vertices
 
 
-def event_frame(parts: list[Part], poses: dict[str, np.ndarray], view: View,
-                margin: float = 0.002, fov_deg: float | None = None,
-                aspect: float = 4.0 / 3.0) -> Frame:
-    """The box swept by the head and neck over all frames, plus the torso's top.
+def screen_boxes(parts: list[Part], poses: dict[str, np.ndarray], view: View,
+                 torso: float = TORSO_IN_FRAME) -> tuple[np.ndarray, np.ndarray]:
+    """Per-frame screen box (lo, hi), each (n, 2) [m], of the drawn model.
 
-    Args:
-        parts: The anatomical parts.
-        poses: Link -> poses over the frames (n, 4, 4) [m] (see :func:`.motion.link_poses`).
-        view: The view.
-        margin: Added on every side [m].
-        fov_deg: Vertical field of view of a perspective camera looking along the view at the
-            box's centre from the distance that fits the box (``None``: orthographic). Parts
-            nearer the camera look larger: the box is the one that holds them as drawn,
-            measured in the plane through its centre.
-        aspect: Width / height of the picture (perspective only).
+    The head, jaw, helmet, neck at every frame (every vertex of each part's convex hull: a
+    subsample cut off the chin) and the top ``torso`` [m] of the torso at its first pose (the
+    view follows T1, so the torso's top barely moves).
     """
-    points = []
+    n = max((len(p) for p in poses.values()), default=0)
+    lo = np.full((n, 2), np.inf)
+    hi = np.full((n, 2), -np.inf)
     for part in parts:
         pose = poses.get(part.link)
         if pose is None:
@@ -102,24 +98,30 @@ def event_frame(parts: list[Part], poses: dict[str, np.ndarray], view: View,
         v = part.mesh.vertices
         if part.link == "torso":
             top = v[:, 2].max()
-            v = v[v[:, 2] > top - TORSO_IN_FRAME]
-            pose = pose[:1]
-        v = _hull(v)  # every extreme vertex at every frame: a subsample cut off the chin
+            v = v[v[:, 2] > top - torso]
+            pose = np.repeat(pose[:1], n, axis=0)
+        v = _hull(v)
         world = np.einsum("fij,vj->fvi", pose[:, :3, :3], v) + pose[:, None, :3, 3]
-        points.append(world.reshape(-1, 3))
-    if not points:
+        screen = view.project(world)
+        lo = np.minimum(lo, screen.min(axis=1))
+        hi = np.maximum(hi, screen.max(axis=1))
+    return lo, hi
+
+
+def event_frame(parts: list[Part], poses: dict[str, np.ndarray], view: View,
+                margin: float = 0.002) -> Frame:
+    """The box swept by the head and neck over all frames, plus the torso's top.
+
+    Args:
+        parts: The anatomical parts.
+        poses: Link -> poses over the frames (n, 4, 4) [m] (see :func:`.motion.link_poses`).
+        view: The view (orthographic).
+        margin: Added on every side [m].
+    """
+    lo, hi = screen_boxes(parts, poses, view)
+    if not len(lo) or not np.all(np.isfinite(lo)):
         return Frame(np.zeros(3), 0.6, 0.6)
-    cloud = np.vstack(points)
-    right, up, toward = (np.asarray(a) for a in (view.right, view.up, view.toward))
-    centre = np.zeros(3)
-    scale = np.ones(len(cloud))
-    for _ in range(6 if fov_deg is not None else 1):
-        screen = scale[:, None] * view.project(cloud - centre)
-        lo, hi = screen.min(axis=0) - margin, screen.max(axis=0) + margin
-        mid = 0.5 * (lo + hi)
-        centre = centre + mid[0] * right + mid[1] * up
-        frame = Frame(centre, float(hi[0] - lo[0]), float(hi[1] - lo[1]))
-        if fov_deg is not None:  # the camera distance that fits this box
-            distance = 0.5 * frame.fit(aspect)[1] / np.tan(np.radians(fov_deg) / 2.0)
-            scale = distance / (distance - (cloud - centre) @ toward)
-    return frame
+    lo, hi = lo.min(axis=0) - margin, hi.max(axis=0) + margin
+    mid = 0.5 * (lo + hi)
+    centre = mid[0] * np.asarray(view.right, float) + mid[1] * np.asarray(view.up, float)
+    return Frame(centre, float(hi[0] - lo[0]), float(hi[1] - lo[1]))

@@ -3,13 +3,15 @@
 A fixed view that holds the whole model over the whole event (:func:`.framing.event_frame`) must
 be as tall as the head's sweep: in the main job the head goes from upright (its top 294 mm above
 T1) to full flexion (the chin 86 mm below T1), a 381 mm sweep, although the model at any one
-instant is at most 343 mm tall. :func:`event_track` fits the window to the largest *instant*
-extent instead, and moves its centre, per axis, only when that axis's sweep does not fit the
-window: to the sweep's mid-point clipped into the range that holds the model at that frame (so
-the camera stands still while it can and dips with the chin), smoothed with a Gaussian of
-:data:`SMOOTH_S` and the window then grown to hold the smoothed path exactly. Every extreme
-vertex (the convex hull of each part) of every part at every frame is inside the window, above
-the share of its height kept free for the page's control bar.
+instant (the head's top to 35 mm below T1) is at most 336 mm tall. :func:`event_track` fits
+the window to the largest extent swept within a smoothing window around any instant instead
+(340 mm with the margins), and moves its centre, per axis, only when that axis's sweep does
+not fit the window: to the sweep's mid-point clipped into the range that holds the model over
+the smoothing window around each frame (so the camera stands still while it can and dips with
+the chin, 46 mm in the main job), then smoothed by a Gaussian of :data:`SMOOTH_S` truncated to
+that window, so that every smoothed centre, an average of centres that each hold the frame,
+holds it too. Every vertex of every part at every frame is inside the window, above the share
+of its height kept free for the page's control bar (the torso: its top).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import numpy as np
 from scipy.ndimage import gaussian_filter1d, maximum_filter1d, minimum_filter1d
 
 from pinneck.viz.anatomy import Part
-from pinneck.viz.framing import _hull
+from pinneck.viz.framing import screen_boxes
 from pinneck.viz.render2d import View
 
 #: Standard deviation of the Gaussian that smooths the window's path [s] (at 0.05x playback a
@@ -57,34 +59,6 @@ class Track:
         """The window's centre at time(s) ``t`` [s] (linear between frames) [m]."""
         t = np.asarray(t, float)
         return np.stack([np.interp(t, self.times, self.centres[:, k]) for k in range(3)], -1)
-
-
-def screen_boxes(parts: list[Part], poses: dict[str, np.ndarray], view: View,
-                 torso: float = TORSO_IN_VIEW) -> tuple[np.ndarray, np.ndarray]:
-    """Per-frame screen box (lo, hi), each (n, 2) [m], of the drawn model.
-
-    The head, jaw, helmet, neck at every frame (every vertex of each part's convex hull) and
-    the top ``torso`` [m] of the torso at its first pose (the view follows T1, so the torso's
-    top barely moves).
-    """
-    n = max((len(p) for p in poses.values()), default=0)
-    lo = np.full((n, 2), np.inf)
-    hi = np.full((n, 2), -np.inf)
-    for part in parts:
-        pose = poses.get(part.link)
-        if pose is None:
-            continue
-        v = part.mesh.vertices
-        if part.link == "torso":
-            top = v[:, 2].max()
-            v = v[v[:, 2] > top - torso]
-            pose = np.repeat(pose[:1], n, axis=0)
-        v = _hull(v)
-        world = np.einsum("fij,vj->fvi", pose[:, :3, :3], v) + pose[:, None, :3, 3]
-        screen = view.project(world)
-        lo = np.minimum(lo, screen.min(axis=1))
-        hi = np.maximum(hi, screen.max(axis=1))
-    return lo, hi
 
 
 def _window(sigma: float) -> int:
