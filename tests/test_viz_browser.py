@@ -157,7 +157,8 @@ def test_main_replay_is_small(main_replay):
 
 
 #: The head's projected box in page pixels [[left, top], [right, bottom]], from every vertex of
-#: the head's mesh as the page's camera projects it, and how many of them fall in the legend.
+#: the head's mesh as the page's camera projects it, and how many of them fall in the page
+#: element ELEMENT (the legend, the run's label).
 HEAD_BOX = """(function (key) {
   var D = JSON.parse(document.getElementById('pinneck-data').textContent);
   var c = D.coloured.find(c => c[1].endsWith(':head'));
@@ -173,7 +174,7 @@ HEAD_BOX = """(function (key) {
     if (x > r.left && x < r.right && y > r.top && y < r.bottom) under++;
   }
   return [lo, hi, under];
-})(document.getElementById('pinneck-key'))"""
+})(document.getElementById('ELEMENT'))"""
 RECT = ("(function (e) {{ var r = e.getBoundingClientRect(); return [r.left, r.top, r.right, "
         "r.bottom]; }})(document.getElementById('{}'))")
 
@@ -205,11 +206,14 @@ def test_main_replay_fills_the_view(browser, main_replay, shots):
             time.sleep(0.3)
         now = browser.js(TIME)
         drawn = browser.screenshot(shots / f"main_replay_{now:.0f}ms.png")
-        (left, top), (right, bottom), under = browser.js(HEAD_BOX)
+        (left, top), (right, bottom), under = browser.js(HEAD_BOX.replace("ELEMENT",
+                                                                          "pinneck-key"))
+        under_label = browser.js(HEAD_BOX.replace("ELEMENT", "pinneck-legend"))[2]
         assert left >= 0 and top >= 0 and right <= 800 and bottom <= bar[1], (
             f"the head leaves the view at {now} ms: {left:.0f}-{right:.0f} x "
             f"{top:.0f}-{bottom:.0f} px (bar from {bar[1]:.0f} px)")
         assert under == 0, f"{under} head vertices under the legend {key} at {now} ms"
+        assert under_label == 0, f"{under_label} head vertices under the run's label at {now} ms"
         browser.js(HIDE.format("false"))
         time.sleep(0.3)
         empty = browser.screenshot(shots / f"main_replay_{now:.0f}ms_background.png")
