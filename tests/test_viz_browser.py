@@ -343,11 +343,11 @@ def test_colour_tracks_colour_meshcats_own_page(browser, main_job, tmp_path):
     has no pinneck script): meshcat's own animation controls play them with the motion."""
     import json
 
-    from pinneck.viz.replay import LOOP, _prepare
+    from pinneck.viz.replay import LOOP, ReplayOptions, _prepare
     from pinneck.viz.scene import build_scene
     from pinneck.viz.static import static_visualizer
 
-    placed, times = _prepare([main_job.folder], "overlay", 0.45, 0.35, None, 0.05, None, "t1")
+    placed, times = _prepare([main_job.folder], ReplayOptions())
     vis = static_visualizer("meshcat's page")
     info = build_scene(vis, placed, times, speed=0.05, repetitions=LOOP, colour_tracks=True)
     page = tmp_path / "tracks.html"
