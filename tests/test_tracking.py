@@ -55,7 +55,7 @@ def test_window_holds_every_vertex_at_every_frame(setup):
 
 def test_window_is_the_largest_instant_not_the_sweep(setup):
     """The window is as tall as the model at its tallest instant (upright: head top to 35 mm
-    below T1, 336 mm in the main job), not the head's whole sweep (381 mm relative to T1)."""
+    below T1, 336 mm in the main job), not the head's whole sweep (383 mm relative to T1)."""
     parts, poses, view, times, track = setup
     fixed = event_frame(parts, poses, view)  # the fixed box of the whole sweep, 50 mm of torso
     usable = track.height * (1.0 - BAR)
@@ -76,7 +76,7 @@ def test_window_moves_smoothly_and_only_vertically(setup):
     y = view.project(track.centres)[:, 1]
     x = view.project(track.centres)[:, 0]
     assert np.ptp(x) == 0.0
-    assert 0.02 < np.ptp(y) < 0.06  # it dips with the chin (46 mm in the main job)
+    assert 0.02 < np.ptp(y) < 0.06  # it dips with the chin (47 mm in the main job)
     dt = float(times[1] - times[0])
     speed = np.abs(np.diff(y)) / dt
     # the head's own vertical speed relative to T1 reaches ~2 m/s; the window moves slower

@@ -184,10 +184,10 @@ def test_main_replay_fills_the_view(browser, main_replay, shots):
 
     Issue 16 asks for at least 30 %. The view (orthographic, following T1's translation) is a
     window as tall as the model is at its tallest instant (upright: the head's top to 35 mm
-    below T1, 340 mm with the margins in the main job), not the head's whole 381 mm sweep; it
+    below T1, 340 mm with the margins in the main job), not the head's whole 383 mm sweep; it
     dips with the chin at full flexion (:mod:`pinneck.viz.tracking`). Measured in Chromium:
-    30.6 % (upright, before and as the head starts to move) to 34.8 % (full flexion), mean
-    32.5 % at 10 ms steps; the fixed view of the whole sweep it replaces gave 27.0 to 28.9 %
+    30.6 % (upright, before and as the head starts to move) to 34.9 % (full flexion), mean
+    32.7 % at 10 ms steps; the fixed view of the whole sweep it replaces gave 27.0 to 28.9 %
     (12 % before the issue). A pixel is the model's where the same view with the model hidden
     differs, so the legend and the bar count only where the model shows through them. At every
     sampled time the head (every vertex as the page's camera projects it) is inside the view,
@@ -270,7 +270,7 @@ def test_main_replay_controls_and_load_colours(browser, main_replay, main_job):
     scrub(10.0)
     assert browser.js(TIME) == pytest.approx(10.0, abs=1.1)
     quiet, quiet_disc = browser.js(condyle), browser.js(disc)
-    # the largest C1-head margin of pinneck injury on the main job (about 0.45 of a tolerance
+    # the largest C1-head margin of pinneck injury on the main job (about 0.41 of a tolerance
     # on the validated NBDL 1635 case)
     peak = max((m for m in read_injury(main_job.folder).joint_load_margins
                 if m["joint"] == "c1_head" and m["margin"] is not None),
@@ -280,7 +280,7 @@ def test_main_replay_controls_and_load_colours(browser, main_replay, main_job):
     assert browser.js(TIME) == pytest.approx(1e3 * peak["time_s"], abs=1.1)
     loaded = browser.js(condyle)
     assert loaded[2] < quiet[2] - 0.3, f"condyles not coloured by load: {quiet} -> {loaded}"
-    # the C1-C2 disc at its peak tension: about 0.29 of the whole neck's 3373 N (Yoganandan
+    # the C1-C2 disc at its peak tension: about 0.26 of the whole neck's 3373 N (Yoganandan
     # 1996, the bundled table) in the main job, a third of the way from grey to red
     tension = next(m for m in read_injury(main_job.folder).joint_load_margins
                    if m["joint"] == "c2_c1" and m["direction"] == "tension")

@@ -2,13 +2,13 @@
 
 A fixed view that holds the whole model over the whole event (:func:`.framing.event_frame`) must
 be as tall as the head's sweep: in the main job the head goes from upright (its top 294 mm above
-T1) to full flexion (the chin 86 mm below T1), a 381 mm sweep, although the model at any one
+T1) to full flexion (the chin 89 mm below T1), a 383 mm sweep, although the model at any one
 instant (the head's top to 35 mm below T1) is at most 336 mm tall. :func:`event_track` fits
 the window to the largest extent swept within a smoothing window around any instant instead
 (340 mm with the margins), and moves its centre, per axis, only when that axis's sweep does
 not fit the window: to the sweep's mid-point clipped into the range that holds the model over
 the smoothing window around each frame (so the camera stands still while it can and dips with
-the chin, 46 mm in the main job), then smoothed by a Gaussian of :data:`SMOOTH_S` truncated to
+the chin, 47 mm in the main job), then smoothed by a Gaussian of :data:`SMOOTH_S` truncated to
 that window, so that every smoothed centre, an average of centres that each hold the frame,
 holds it too. Every vertex of every part at every frame is inside the window, above the share
 of its height kept free for the page's control bar (the torso: its top).
