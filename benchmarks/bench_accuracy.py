@@ -17,9 +17,9 @@ import time
 import numpy as np
 from _common import NBDL, table
 
-from pinneck import cvode
-from pinneck.scenario import load_scenario
-from pinneck.simulate import simulate
+from pinneck.physics import cvode
+from pinneck.physics.scenario import load_scenario
+from pinneck.physics.simulate import simulate
 
 SETTINGS = [("BDF", 1e-3, 1e-5), ("BDF", 1e-4, 1e-6), ("BDF", 1e-5, 1e-7),
             ("BDF", 1e-6, 1e-8), ("LSODA", 1e-4, 1e-6), ("Radau", 1e-4, 1e-6)]

@@ -4,7 +4,7 @@
 wall time (best of 3), right-hand-side and Jacobian evaluations of
 ``examples/rear_16kmh_head_restraint.toml`` without ``[contacts]``, with the restraint out of
 reach (300 mm backset: the contact path, no contact) and as given (40 mm: contact from 52 ms).
-The contact path is Python (``pinneck.contact.system``): compare the ratios.
+The contact path is Python (``pinneck.physics.contact.system``): compare the ratios.
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pinneck.contact.whiplash import case, run_case
-from pinneck.tomlfile import read_toml
+from pinneck.io.tomlfile import read_toml
+from pinneck.physics.contact.whiplash import case, run_case
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 BASE = EXAMPLES / "rear_16kmh_head_restraint.toml"

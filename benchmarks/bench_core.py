@@ -36,9 +36,9 @@ from pathlib import Path
 import numpy as np
 from _common import NBDL, ROOT, table
 
-from pinneck import core
-from pinneck.scenario import load_scenario
-from pinneck.simulate import IntegrationOptions, NeckSystem, simulate
+from pinneck.physics import core
+from pinneck.physics.scenario import load_scenario
+from pinneck.physics.simulate import IntegrationOptions, NeckSystem, simulate
 
 SPEC = Path(__file__).resolve().parent / "sweep_200.toml"
 
@@ -146,7 +146,7 @@ def _best_wall(cmd: list[str], repeat: int, env: dict | None = None) -> str:
 
 def startup(repeat: int) -> list[tuple]:
     py = sys.executable
-    cli = [py, "-m", "pinneck.cli"]
+    cli = [py, "-m", "pinneck.apps.cli"]
     rows = [("import pinneck", _best_wall([py, "-c", "import pinneck"], repeat), "0.4"),
             ("pinneck --help", _best_wall(cli + ["--help"], repeat), "0.4")]
     with tempfile.TemporaryDirectory() as tmp:
@@ -167,7 +167,7 @@ def startup(repeat: int) -> list[tuple]:
 
 
 def sweeps(runs: int) -> list[tuple]:
-    from pinneck.sweep import grid, load_sweep, run_sweep
+    from pinneck.apps.sweep import grid, load_sweep, run_sweep
 
     base = load_sweep(SPEC)
     peaks = [-8.0 - 12.0 * i / max(runs - 1, 1) for i in range(runs)]
@@ -196,7 +196,7 @@ def sweeps(runs: int) -> list[tuple]:
 def calibration() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "pinneck.cli", "calibrate", "--method", "CORE",
+        subprocess.run([sys.executable, "-m", "pinneck.apps.cli", "calibrate", "--method", "CORE",
                         "--out", str(Path(tmp) / "t.toml")], check=True, cwd=ROOT,
                        capture_output=True)
         wall = time.perf_counter() - t0
@@ -208,7 +208,7 @@ def precision(repeat: int) -> None:
     """Work-precision of the compiled loops, and the error norm's choice (figure 6)."""
     import math
 
-    from pinneck.options import output_times
+    from pinneck.physics.options import output_times
 
     sc = load_scenario(NBDL)
     system = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity)

@@ -21,15 +21,15 @@ from dataclasses import replace
 
 from _common import HALFSINE, NBDL, table
 
-from pinneck import cvode
-from pinneck.scenario import load_scenario
+from pinneck.physics import cvode
+from pinneck.physics.scenario import load_scenario
 
 TARGET_SPEEDUP = 10.0  # >= 10x faster than real time
 
 _RSS = """
 import resource, sys
-from pinneck import cvode
-from pinneck.scenario import load_scenario
+from pinneck.physics import cvode
+from pinneck.physics.scenario import load_scenario
 sc = load_scenario(sys.argv[1])
 base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 sc.run()

@@ -2,8 +2,8 @@
 
 Run: ``python benchmarks/bench_mujoco.py [--quick]`` (needs ``pip install mujoco``).
 
-The MJCF is built by code from the loaded :class:`~pinneck.model.NeckModel`: one MuJoCo body
-per connection, placed at the joint frame, carrying the same mass, mass centre and inertia,
+The MJCF is built by code from the loaded :class:`~pinneck.occupant.model.NeckModel`: one MuJoCo
+body per connection, placed at the joint frame, carrying the same mass, mass centre and inertia,
 with the connection's free components as joints of that ONE body (3 slides then hinges
 about Z, Y, X, which MuJoCo applies in order: exactly our composite joint). Joint stiffness
 and damping are our k0 and c0 (the stop law's k1 = c1 = 0 and its range made huge on our
@@ -28,10 +28,10 @@ import numpy as np
 import pinocchio as pin
 from _common import table
 
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
-from pinneck.model import load_model
-from pinneck.simulate import IntegrationOptions, NeckSystem, simulate
-from pinneck.tissue import load_tissue, tissue_from_dict
+from pinneck.occupant.model import load_model
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics.simulate import IntegrationOptions, NeckSystem, simulate
+from pinneck.physics.tissue import load_tissue, tissue_from_dict
 
 PEAK, DURATION, T_END, DT_OUT = -150.0, 0.12, 0.3, 1e-3
 

@@ -2,7 +2,7 @@
 
 Run: ``python benchmarks/bench_pipeline.py [--before REV] [--repeat N] [--runs N]
 [--calibrate] [--parts run,sweep]``. The earlier revision (default: main before the pipeline
-work; its ``pinneck.core`` must fit the installed compiled core) is extracted with
+work; its ``pinneck.physics.core`` must fit the installed compiled core) is extracted with
 ``git archive`` into a temporary folder and run from there (``PYTHONPATH``; the compiled
 core is the installed one for both), interleaved with this tree, best of ``--repeat``:
 
@@ -39,7 +39,7 @@ BEFORE = "4967e5d"
 SWEEP = """
 import json, sys, tempfile, time
 from pathlib import Path
-from pinneck.sweep import grid, load_sweep, run_sweep
+from pinneck.apps.sweep import grid, load_sweep, run_sweep
 if __name__ == "__main__":
     base = load_sweep(Path(sys.argv[1]))
     runs, workers = int(sys.argv[2]), int(sys.argv[3])
@@ -91,7 +91,7 @@ def _load() -> str:
 def runs(trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> list[tuple]:
     scenario = tmp / "nbdl_core.toml"
     scenario.write_text(NBDL.read_text().replace('method = "BDF"', 'method = "CORE"'))
-    cli = [sys.executable, "-m", "pinneck.cli", "run", str(scenario), "-q"]
+    cli = [sys.executable, "-m", "pinneck.apps.cli", "run", str(scenario), "-q"]
     rows = []
     for label, extra in (("plots and replay", []), ("--no-plots --no-replay",
                                                     ["--no-plots", "--no-replay"])):
@@ -144,14 +144,14 @@ def sweeps(trees: dict[str, dict[str, str]], count: int, repeat: int, tmp: Path
 
 
 def calibration(trees: dict[str, dict[str, str]], tmp: Path) -> None:
-    cal = [sys.executable, "-m", "pinneck.cli", "calibrate", "--method", "CORE", "-q"]
+    cal = [sys.executable, "-m", "pinneck.apps.cli", "calibrate", "--method", "CORE", "-q"]
     rows = []
     for name, env in trees.items():
         wall, cpu, _ = _timed(cal + ["--budget", "12", "--out", str(tmp / f"{name}.toml")], env)
         rows.append((f"{name}: --budget 12", f"{wall:.1f}", f"{cpu:.1f}", _load()))
     fits = [tomllib.loads((tmp / f"{name}.toml").read_text())["provenance"] for name in trees]
     same = all(fits[0][k] == fits[1][k] for k in ("parameters", "final_cost", "final_ratings"))
-    wall, cpu, _ = _timed([sys.executable, "-m", "pinneck.cli", "calibrate", "-q", "--out",
+    wall, cpu, _ = _timed([sys.executable, "-m", "pinneck.apps.cli", "calibrate", "-q", "--out",
                            str(tmp / "default.toml")], trees["after"])
     rows.append(("after: default (100 evaluations)", f"{wall:.1f}", f"{cpu:.1f}", _load()))
     print("\n3. pinneck calibrate (the four NBDL subjects); target: default <= 90 s")

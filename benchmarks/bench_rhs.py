@@ -16,9 +16,9 @@ import numpy as np
 import pinocchio as pin
 from _common import HALFSINE, NBDL, interleaved, table
 
-from pinneck.scenario import load_scenario
-from pinneck.simulate import NeckSystem
-from pinneck.tissue.law import StopLawEvaluator, jit_kernel
+from pinneck.physics.scenario import load_scenario
+from pinneck.physics.simulate import NeckSystem
+from pinneck.physics.tissue.law import StopLawEvaluator, jit_kernel
 
 TARGET = {"rotating": 3.0, "translating": 2.0}
 

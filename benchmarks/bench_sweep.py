@@ -14,7 +14,7 @@ from pathlib import Path
 
 from _common import NBDL, table
 
-from pinneck.sweep import grid, load_sweep, run_sweep
+from pinneck.apps.sweep import grid, load_sweep, run_sweep
 
 SPEC = Path(__file__).resolve().parent / "sweep_200.toml"
 

@@ -57,7 +57,7 @@ def main() -> int:
     section("5. compiled core (issue 14's acceptance figures)")
     import bench_core
 
-    from pinneck import core
+    from pinneck.physics import core
 
     if core.available():
         bench_core.main(quick=args.quick)

@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
 
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.validation import bundled_nbdl_subjects, load_nbdl
+from pinneck.analysis.validation import bundled_nbdl_subjects, load_nbdl
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 TIMES_MS = (80.0, 100.0, 120.0, 140.0)
 

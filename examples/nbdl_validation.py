@@ -37,8 +37,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import pinneck
-from pinneck.exceptions import IntegrationError
-from pinneck.nbdl import (
+from pinneck.analysis.nbdl import (
     RESPONSE_COLUMNS,
     T1_CFC,
     options_for,
@@ -46,11 +45,12 @@ from pinneck.nbdl import (
     response,
     run_nbdl,
 )
-from pinneck.panjabi import virtual_test
-from pinneck.signals import cfc_filter
-from pinneck.tissue import TissueSet, Unloading
-from pinneck.validation import bundled_nbdl_subjects, load_nbdl
-from pinneck.viz.charts import plot_virtual_test
+from pinneck.analysis.panjabi import virtual_test
+from pinneck.analysis.signals import cfc_filter
+from pinneck.analysis.validation import bundled_nbdl_subjects, load_nbdl
+from pinneck.apps.viz.charts import plot_virtual_test
+from pinneck.exceptions import IntegrationError
+from pinneck.physics.tissue import TissueSet, Unloading
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "figures"
 ACCEPT = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65, "head_ax_g": 0.65}

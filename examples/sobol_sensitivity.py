@@ -4,7 +4,7 @@ Run: ``python examples/sobol_sensitivity.py [--n 16] [--workers 2] [--out out/so
 
 Saltelli/Sobol sampling of four factors (pulse peak and duration, a common scale of every
 joint's flexion stiffness k0 and k1, and of its damping c0 and c1), N (D + 2) runs of a cheap
-plane-locked half-sine scenario through :func:`pinneck.sweep.run_sweep` (resumable: rerun to
+plane-locked half-sine scenario through :func:`pinneck.apps.sweep.run_sweep` (resumable: rerun to
 continue), then the first-order (S1) and total (ST) indices of the peak head flexion.
 With the default N = 16 that is 96 runs, a few minutes on two cores. The indices of so
 small a sample are rough (see the confidence intervals); raise N for real studies.
@@ -20,7 +20,7 @@ import pandas as pd
 from SALib.analyze import sobol as sobol_analyze
 from SALib.sample import sobol as sobol_sample
 
-from pinneck.sweep import run_sweep, sweep_from_dict
+from pinneck.apps.sweep import run_sweep, sweep_from_dict
 
 HERE = Path(__file__).resolve().parent
 PROBLEM = {

@@ -1,7 +1,7 @@
 """Seed section 11.1.2: helmets of 1.004 kg and 2.150 kg under Figure 11.1.7's pulse.
 
 The seed models a helmet by adjusting the head's mass and inertia; so does this script
-(:func:`pinneck.helmet.adjust_head`, thin spherical shell of 0.125 m around the head's mass
+(:func:`pinneck.occupant.helmet.adjust_head`, thin spherical shell of 0.125 m around the head's mass
 centre). The pulse is an approximation of Figure 11.1.7 (half-sine, 100 m/s², 120 ms;
 ``pinneck/data/pulses/README.md``), applied as a deceleration (torso acceleration along -X).
 Outputs (``--out``, default ``out/studies/helmet_11_1``): ``peaks.csv`` and the figures
@@ -16,8 +16,8 @@ import sys
 
 import numpy as np
 
-from pinneck import studies
-from pinneck.viz.charts import plot_lines, plot_pulse
+from pinneck.apps import studies
+from pinneck.apps.viz.charts import plot_lines, plot_pulse
 
 NAME = "helmet_11_1"
 MASSES = [0.0, 1.004, 2.150]  # kg, seed 11.1.2

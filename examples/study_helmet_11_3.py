@@ -1,11 +1,11 @@
 """Seed section 11.3: helmets of 0.8, 1.2 and 1.6 kg under Figure 11.3.3's pulse.
 
-Helmets as in the seed: the head's mass and inertia adjusted (:func:`pinneck.helmet.adjust_head`,
-thin spherical shell of 0.125 m around the head's mass centre). The pulse is an approximation
-of Figure 11.3.3 (half-sine, 65 m/s², 150 ms; ``pinneck/data/pulses/README.md``), applied as a
-deceleration (torso acceleration along -X). Outputs (``--out``, default
-``out/studies/helmet_11_3``): ``peaks.csv``, ``percentages.csv`` (ours beside the seed's) and
-the figures ``study_helmet_11_3_*.png`` (pulse, Figures 11.3.4 to 11.3.8). Usage::
+Helmets as in the seed: the head's mass and inertia adjusted
+(:func:`pinneck.occupant.helmet.adjust_head`, thin spherical shell of 0.125 m around the head's mass
+centre). The pulse is an approximation of Figure 11.3.3 (half-sine, 65 m/s², 150 ms;
+``pinneck/data/pulses/README.md``), applied as a deceleration (torso acceleration along -X). Outputs
+(``--out``, default ``out/studies/helmet_11_3``): ``peaks.csv``, ``percentages.csv`` (ours beside
+the seed's) and the figures ``study_helmet_11_3_*.png`` (pulse, Figures 11.3.4 to 11.3.8). Usage::
 
     python examples/study_helmet_11_3.py [--out DIR] [--docs docs/figures]
 """
@@ -16,9 +16,9 @@ import sys
 
 import numpy as np
 
-from pinneck import studies
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.viz.charts import plot_bars, plot_lines, plot_pulse
+from pinneck.apps import studies
+from pinneck.apps.viz.charts import plot_bars, plot_lines, plot_pulse
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 NAME = "helmet_11_3"
 MASSES = [0.8, 1.2, 1.6]  # kg, seed 11.3.2

@@ -2,7 +2,7 @@
 
 Sagittal plane (``lock="plane"``), 0 to 0.19 s. Rear impact: the torso is accelerated forward
 (+X). The seed gives no pulse shape; we assume a half-sine of 100 ms
-(:data:`pinneck.studies.JAW_PULSE_DURATION`; peaks 6.7, 10.3, 15.4 g). Outputs (``--out``,
+(:data:`pinneck.apps.studies.JAW_PULSE_DURATION`; peaks 6.7, 10.3, 15.4 g). Outputs (``--out``,
 default ``out/studies/jaw_11_2``): ``peaks.csv`` and the figures ``study_jaw_11_2_*.png``
 (Figures 11.2.3 to 11.2.6). Jaw opening is ``head_jaw.q.ry``, + = open (the seed plots opening
 as negative angles). Usage::
@@ -16,9 +16,9 @@ import sys
 
 import numpy as np
 
-from pinneck import studies
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.viz.charts import plot_lines
+from pinneck.apps import studies
+from pinneck.apps.viz.charts import plot_lines
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 NAME = "jaw_11_2"
 DELTA_V = [4.2, 6.4, 9.6]  # m/s, seed 11.2.2

@@ -5,7 +5,7 @@ The seed's future work (section 11.1.4): "headrest, seatback angle, and airbags"
 10 g triangle, a foam head restraint fixed to the seat). Varied: the backset (0 to 100 mm, at
 height 0), the height of the restraint's top relative to the top of the head (-120 to +20 mm,
 at 40 mm backset), no restraint, and a yielding seatback (the restraint rotating with it).
-Measures (:mod:`pinneck.contact.whiplash`): NIC, Nkm, head-T1 extension, retraction, contact
+Measures (:mod:`pinneck.physics.contact.whiplash`): NIC, Nkm, head-T1 extension, retraction, contact
 time and force. Also: the seed's 11.2 jaw cases (4.2, 6.4, 9.6 m/s) with and without the head
 restraint, and the frontal airbag example (``examples/nbdl_15g_frontal_airbag.toml``) against
 the run without it. Outputs (``--out``, default ``out/studies/whiplash``): ``backset.csv``,
@@ -23,12 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
-from pinneck.contact.whiplash import case, measures, run_case
-from pinneck.progress import ProgressBar
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.studies import publish, study_arguments, write_rows
-from pinneck.tomlfile import read_toml
-from pinneck.viz.charts import plot_bars, plot_lines, plot_panels
+from pinneck.apps.studies import publish, study_arguments, write_rows
+from pinneck.apps.viz.charts import plot_bars, plot_lines, plot_panels
+from pinneck.io.tomlfile import read_toml
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
+from pinneck.physics.contact.whiplash import case, measures, run_case
+from pinneck.physics.progress import ProgressBar
 
 NAME = "whiplash"
 HERE = Path(__file__).resolve().parent

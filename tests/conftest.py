@@ -62,7 +62,7 @@ def main_job(tmp_path_factory) -> MainJob:
     import io
     from pathlib import Path
 
-    from pinneck.cli import main
+    from pinneck.apps.cli import main
 
     folder = tmp_path_factory.mktemp("main_job") / "out"
     scenario = Path(__file__).resolve().parents[1] / "examples" / "nbdl_15g_frontal.toml"

@@ -1,4 +1,4 @@
-"""The muscles' reflex activation (pinneck.activation): the ODE's solution, runs, input errors."""
+"""The muscles' reflex activation (pinneck.physics.activation): ODE solution, runs, input errors."""
 
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import pinneck
-from pinneck import core
-from pinneck.activation import Activation, ActivationParams, activation_from_dict
 from pinneck.exceptions import InputError
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
-from pinneck.muscles import MuscleParams
-from pinneck.simulate import NeckSystem
+from pinneck.physics import core
+from pinneck.physics.activation import Activation, ActivationParams, activation_from_dict
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics.muscles import MuscleParams
+from pinneck.physics.simulate import NeckSystem
 
 PARAMS = ActivationParams(tone=0.3, reference_acceleration=100.0, delay=0.07,
                           time_constant=0.02)

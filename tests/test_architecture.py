@@ -1,4 +1,5 @@
-"""The package's shape: no import cycle, no module over 400 lines, matplotlib only under viz."""
+"""The package's shape: the agreed root, no import cycle, no module over 400 lines, matplotlib
+only under pinneck.apps.viz."""
 
 from __future__ import annotations
 
@@ -6,6 +7,9 @@ import ast
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "pinneck"
+#: The package root (docs/architecture.md): the concept groups, and what every layer shares.
+ROOT = {"__init__.py", "__main__.py", "_version.py", "exceptions.py", "checks", "data",
+        "occupant", "physics", "io", "analysis", "apps"}
 
 
 def _modules() -> dict[str, Path]:
@@ -62,5 +66,16 @@ def test_no_module_over_400_lines() -> None:
 
 def test_matplotlib_only_under_viz() -> None:
     users = [str(p.relative_to(SRC)) for p in SRC.rglob("*.py")
-             if "matplotlib" in p.read_text() and p.relative_to(SRC).parts[0] != "viz"]
+             if "matplotlib" in p.read_text() and p.relative_to(SRC).parts[:2] != ("apps", "viz")]
     assert not users, users
+
+
+def test_package_root_holds_only_the_agreed_modules() -> None:
+    """A new module goes into its concept group, not the root (the compiled core, _core, is
+    built into the installed package, not the source tree)."""
+    found = {p.name for p in SRC.iterdir() if p.name != "__pycache__"
+             and not p.name.startswith("_core.")}
+    assert found == ROOT, {"unexpected": sorted(found - ROOT), "missing": sorted(ROOT - found)}
+    for group in ("occupant", "physics", "io", "analysis", "apps"):
+        init = (SRC / group / "__init__.py").read_text()
+        assert "import" not in init, f"{group}/__init__.py imports: groups stay light"

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck import core, cvode
-from pinneck.calibration import (
+from pinneck.analysis.panjabi import quasi_static_rotation
+from pinneck.analysis.validation import load_nbdl
+from pinneck.apps.calibration import (
     DYNAMIC,
     PEAK_SCALE_DEG,
     SHORTFALL_WEIGHT,
@@ -23,11 +24,10 @@ from pinneck.calibration import (
     stiffen,
     to_unit,
 )
-from pinneck.commands import calibrate as calibrate_cmd
+from pinneck.apps.commands import calibrate as calibrate_cmd
 from pinneck.exceptions import InputError
-from pinneck.panjabi import quasi_static_rotation
-from pinneck.tissue import ComponentParams, load_tissue
-from pinneck.validation import load_nbdl
+from pinneck.physics import core, cvode
+from pinneck.physics.tissue import ComponentParams, load_tissue
 
 
 def _params(fit: dict) -> ComponentParams:
@@ -112,7 +112,7 @@ def test_cli_writes_a_loadable_tissue_with_provenance(tmp_path) -> None:
     assert tissue.status == "calibrated" and "fit:" in tissue.params("c3_c2", "ry").source
     # the default method: the compiled core where it is built and runs the start tissue
     # (issue 14), else BDF; the provenance names the method that ran
-    from pinneck.commands.calibrate import _default_method
+    from pinneck.apps.commands.calibrate import _default_method
 
     assert prov["integration"] == _default_method(["1637"], "BDF")
     if not core.available():

@@ -11,15 +11,15 @@ import pinocchio as pin
 import pytest
 
 import pinneck
-from pinneck.contact import ContactModel
-from pinneck.contact.geometry import head_spheres
-from pinneck.contact.whiplash import case
 from pinneck.exceptions import InputError
-from pinneck.scaling import ScaleFactors, scale_urdf
-from pinneck.scenario import load_scenario, scenario_from_dict
-from pinneck.seed_tables import HEAD_RADIUS
-from pinneck.simulate import NeckSystem
-from pinneck.tomlfile import read_toml
+from pinneck.io.tomlfile import read_toml
+from pinneck.occupant.scaling import ScaleFactors, scale_urdf
+from pinneck.occupant.seed_tables import HEAD_RADIUS
+from pinneck.physics.contact import ContactModel
+from pinneck.physics.contact.geometry import head_spheres
+from pinneck.physics.contact.whiplash import case
+from pinneck.physics.scenario import load_scenario, scenario_from_dict
+from pinneck.physics.simulate import NeckSystem
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 REAR = EXAMPLES / "rear_16kmh_head_restraint.toml"
@@ -71,7 +71,7 @@ def test_contact_forces_in_the_equations_agree_with_rnea_and_fext(rear: dict, se
     tau_c, states = contacts.evaluate(t, torso, y[:n], y[n:2 * n], y[2 * n:])
     assert states[0].fn > 100.0  # in contact
     tau = system.tissue_forces(y[:n], y[n:2 * n])
-    if system.muscles is not None:  # times the reflex activation a(t) (pinneck.activation)
+    if system.muscles is not None:  # times the reflex activation a(t) (pinneck.physics.activation)
         act = 1.0 if system.activation is None else system.activation(t)
         tau = tau + act * system.muscles.forces(torso.q, torso.v, y[:n], y[n:2 * n])
     model = system.dynamics.model
@@ -193,7 +193,7 @@ def test_the_example_scenarios_run_with_their_contacts(tmp_path: Path) -> None:
 @pytest.mark.parametrize("seated,tol", [(False, 1e-4), (True, 2e-3)])
 def test_the_jacobian_matches_finite_differences_in_contact(rear: dict, seated: bool,
                                                             tol: float) -> None:
-    # tol: about 5x what the terms the Jacobian drops give (pinneck.contact.system's
+    # tol: about 5x what the terms the Jacobian drops give (pinneck.physics.contact.system's
     # docstring: 2e-5, the muscles' first-order d/dq; with a seat 6e-4, θ'''s dependence on
     # the neck state)
     data = case(rear, backset=-0.01, height=0.0, seat=SEAT if seated else None)
@@ -220,7 +220,7 @@ def test_the_jacobian_matches_finite_differences_in_contact(rear: dict, seated: 
 
 
 def test_a_sweep_key_indexes_the_array_of_surfaces(rear: dict) -> None:
-    from pinneck.sweep.spec import apply_parameters
+    from pinneck.apps.sweep.spec import apply_parameters
 
     data, _ = apply_parameters(rear, {"contacts.surface.0.backset": 0.07,
                                       "contacts.surface.0.size.2": 0.25})
@@ -233,7 +233,7 @@ def test_a_sweep_key_indexes_the_array_of_surfaces(rear: dict) -> None:
 
 
 def test_the_seated_occupant_starts_at_rest(rear: dict) -> None:
-    # The seat's preload holds the occupant still at t = 0 (pinneck.contact.system), as the
+    # The seat's preload holds the occupant still at t = 0 (pinneck.physics.contact.system), as the
     # tissue preload holds the neck (residual accelerations below 1e-6, docs/model.md).
     data = case(rear, backset=0.04, height=0.0, seat=SEAT)
     system, contacts = _system(_scenario(data))

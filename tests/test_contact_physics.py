@@ -1,4 +1,4 @@
-"""Physics checks of the head contacts (pinneck.contact), each against an independent truth.
+"""Physics checks of the head contacts (pinneck.physics.contact), each against an independent truth.
 
 The rig: a torso and a head (the seed's 4.38 kg, its contact sphere of 0.085 m at the mass
 centre, as in the bundled URDF) joined by one 6-DOF connection of which only the vertical
@@ -17,11 +17,11 @@ import pytest
 from scipy.optimize import brentq
 
 import pinneck
-from pinneck.contact import Characteristic, ContactSetup, Surface
-from pinneck.excitation import TorsoMotion
-from pinneck.seed_tables import HEAD_RADIUS, SEGMENTS, STANDARD_GRAVITY
-from pinneck.simulate import IntegrationOptions, simulate
-from pinneck.tomlfile import read_toml
+from pinneck.io.tomlfile import read_toml
+from pinneck.occupant.seed_tables import HEAD_RADIUS, SEGMENTS, STANDARD_GRAVITY
+from pinneck.physics.contact import Characteristic, ContactSetup, Surface
+from pinneck.physics.excitation import TorsoMotion
+from pinneck.physics.simulate import IntegrationOptions, simulate
 
 HEAD = SEGMENTS[-1]
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -145,7 +145,7 @@ def test_energy_lost_per_contact_cycle_is_the_loop_area(rig: tuple, kind: str) -
     assert lost == pytest.approx(ch.loop_area(dmax), rel=1e-4)
     if kind == "power":  # m = n: the loop's area is h times the work of loading, in closed
         # form; and the memory follows the penetration to its peak, where W_L = 1/2 m v0²
-        # (to 0.05 %: it follows with a lag, pinneck.contact.system.TRACK_TIME)
+        # (to 0.05 %: it follows with a lag, pinneck.physics.contact.system.TRACK_TIME)
         assert lost == pytest.approx(0.35 * ch.loading_work(dmax), rel=1e-4)
         peak = (0.5 * HEAD.mass * v0**2 * 2.5 / 2.0e6) ** (1 / 2.5)
         assert dmax == pytest.approx(peak, rel=5e-4)

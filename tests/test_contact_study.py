@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from pinneck.contact.whiplash import case, measures, run_case
-from pinneck.tomlfile import read_toml
+from pinneck.io.tomlfile import read_toml
+from pinneck.physics.contact.whiplash import case, measures, run_case
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 BASE = EXAMPLES / "rear_16kmh_head_restraint.toml"

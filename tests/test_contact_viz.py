@@ -1,4 +1,4 @@
-"""The replay draws the contact surfaces of a real run (pinneck.viz.contacts)."""
+"""The replay draws the contact surfaces of a real run (pinneck.apps.viz.contacts)."""
 
 from __future__ import annotations
 
@@ -8,16 +8,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pinneck.scenario import scenario_from_dict
-from pinneck.tomlfile import read_toml
+from pinneck.io.tomlfile import read_toml
+from pinneck.physics.scenario import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
 def test_replay_draws_and_moves_the_head_restraint(tmp_path: Path) -> None:
     pytest.importorskip("meshcat")
-    from pinneck.viz.replay import write_replay_html
-    from pinneck.viz.static import decode_commands
+    from pinneck.apps.viz.replay import write_replay_html
+    from pinneck.apps.viz.static import decode_commands
 
     path = EXAMPLES / "rear_16kmh_head_restraint.toml"
     data = copy.deepcopy(read_toml(path, source="scenario", key="file"))

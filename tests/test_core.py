@@ -1,7 +1,7 @@
-"""The compiled core (``method = "CORE"``, :mod:`pinneck.core`) against its Python twin.
+"""The compiled core (``method = "CORE"``, :mod:`pinneck.physics.core`) against its Python twin.
 
 Independent checks: the C++ right-hand side and Jacobian must equal the Python ones
-(:class:`pinneck.simulate.NeckSystem`, a different code: composite-joint ABA in Python, the
+(:class:`pinneck.physics.simulate.NeckSystem`, a different code: composite-joint ABA in Python, the
 two-pass prescribed-torso ABA and the stop law written again in C++) to 1e-12; the Newton
 solve in its second-order form must equal a dense solve of (I - cJ) x = b; the C++ port of
 scipy's BDF (the baseline loop) must take scipy's steps given the same right-hand side, and
@@ -24,13 +24,13 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import pinneck
-from pinneck import core
-from pinneck.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile
-from pinneck.posture import head_level_posture
-from pinneck.scenario import load_scenario
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.simulate import IntegrationOptions, NeckSystem
-from pinneck.tissue import Unloading
+from pinneck.occupant.posture import head_level_posture
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
+from pinneck.physics import core
+from pinneck.physics.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics.scenario import load_scenario
+from pinneck.physics.simulate import IntegrationOptions, NeckSystem
+from pinneck.physics.tissue import Unloading
 
 REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
 needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
@@ -48,7 +48,7 @@ def test_core_is_built_where_required() -> None:
 
 
 def _compiled_tissue(tissue: pinneck.TissueSet) -> pinneck.TissueSet:
-    """The set without the muscles' reflex activation (pinneck.activation), which the core
+    """The set without the muscles' reflex activation (pinneck.physics.activation), which the core
     does not have (it falls back, test_activation_falls_back_to_python): its muscles, the
     default set's otherwise, are compared."""
     if tissue.muscles is None:
@@ -67,7 +67,7 @@ def _systems() -> list[tuple[str, NeckSystem]]:
     for mode in (Unloading.ZERO, Unloading.SMOOTH_ZERO):
         out.append((mode.value, NeckSystem(nbdl.model, replace(nbdl.tissue, unloading=mode),
                                            TURN)))
-    # a start posture (pinneck.posture): the stop law about q0, the torso pitched by 25 deg
+    # a start posture (pinneck.occupant.posture): the stop law about q0, the torso pitched by 25 deg
     # (OffsetAngle), the muscles' reference the posture's head; with and without a rotation
     neck = pinneck.load_model("head_neck", lock="plane")
     posture = head_level_posture(neck, nbdl.tissue, np.radians(25.0))
@@ -272,7 +272,7 @@ def test_missing_extension_falls_back_with_a_notice(monkeypatch: pytest.MonkeyPa
 
 def test_contacts_fall_back_to_python(capsys: pytest.CaptureFixture[str],
                                       monkeypatch: pytest.MonkeyPatch) -> None:
-    """A run with head contacts (pinneck.contact, not in the core) runs on the Python twin,
+    """A run with head contacts (pinneck.physics.contact, not in the core) runs on the Python twin,
     with the notice naming them."""
     monkeypatch.setattr(core, "_NOTICED", set())
     sc = load_scenario("examples/rear_16kmh_head_restraint.toml")
@@ -283,15 +283,15 @@ def test_contacts_fall_back_to_python(capsys: pytest.CaptureFixture[str],
 
 
 def test_start_posture_is_compiled() -> None:
-    """A start posture (pinneck.posture: the stop law about q0, the torso's start pitch) runs
-    in the core (its RHS, Jacobian, torso and channels are among SYSTEMS above)."""
+    """A start posture (pinneck.occupant.posture: the stop law about q0, the torso's start
+    pitch) runs in the core (its RHS, Jacobian, torso and channels are among SYSTEMS above)."""
     for name, system in SYSTEMS:
         if name.startswith("posture"):
             assert system.q0 is not None and core.unsupported(system) == "", name
 
 
 def test_activation_falls_back_to_python() -> None:
-    """The default set's reflex activation (pinneck.activation) is not compiled."""
+    """The default set's reflex activation (pinneck.physics.activation) is not compiled."""
     nbdl = load_scenario("examples/nbdl_15g_frontal.toml")
     system = NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion)
     assert system.activation is not None
@@ -324,7 +324,7 @@ def test_channels_equal_compute_channels(name: str, system: NeckSystem,
     """The compiled channels are compute_channels' (same names, order and values to 1e-10 of
     each channel's peak, or 1e-14 absolute for the channels that a plane motion leaves at
     rounding level) on the same states."""
-    from pinneck.channels import compute_channels
+    from pinneck.physics.channels import compute_channels
 
     t = np.linspace(0.0, 0.12, 13)
     p = system.params

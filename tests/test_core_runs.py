@@ -19,10 +19,10 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck import core, cvode
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
-from pinneck.scenario import load_scenario
-from pinneck.simulate import IntegrationOptions, NeckSystem
+from pinneck.physics import core, cvode
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics.scenario import load_scenario
+from pinneck.physics.simulate import IntegrationOptions, NeckSystem
 
 REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
 needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
@@ -55,7 +55,7 @@ def test_default_scenario_within_issue_14s_budget() -> None:
     3 883), fewer than scipy's BDF loop (the core's loop before), and its head rotation is
     within 1e-4 rad of a tight reference (CORE at rtol 1e-10: within 1.5e-9 rad of scipy's
     BDF at rtol 1e-9 on the Python twin, benchmarks/bench_core.py). The default set's
-    muscles without their reflex activation (pinneck.activation), which the core does not
+    muscles without their reflex activation (pinneck.physics.activation), which the core does not
     have yet (it falls back: tests/test_core.py)."""
     sc = load_scenario("examples/nbdl_15g_frontal.toml")
     assert sc.tissue.muscles is not None
@@ -90,7 +90,7 @@ def test_divergence_matches_the_python_path() -> None:
     both locate the limit crossing on their interpolants at rtol 1e-6)."""
     from pinneck.exceptions import IntegrationError
 
-    limp = pinneck.tissue.tissue_from_dict({"defaults": {
+    limp = pinneck.physics.tissue.tissue_from_dict({"defaults": {
         c: dict(k0=0.0, k1=0.0, c0=0.0, c1=0.0, xmin=-1.0, xmax=1.0)
         for c in ("x", "y", "z", "rx", "ry", "rz")}}, source="limp.toml")
     neck = pinneck.load_model("head_neck", lock="plane")
@@ -123,7 +123,7 @@ def test_core_loop_takes_sundials_cvodes_steps() -> None:
     for table in [*data.get("defaults", {}).values(),
                   *(c for j in data.get("joints", {}).values() for c in j.values())]:
         table.update(k1=0.0, c1=0.0, xmin=-1e3, xmax=1e3)
-    tissue = pinneck.tissue.tissue_from_dict(data, source="placeholder, linearised")
+    tissue = pinneck.physics.tissue.tissue_from_dict(data, source="placeholder, linearised")
     neck = pinneck.load_model("head_neck")
     motion = TorsoMotion((HalfSine(-150.0, 0.12), ZeroProfile(), ZeroProfile()))
     for rtol in (1e-4, 1e-5):

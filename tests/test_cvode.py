@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck import cvode
 from pinneck.exceptions import InputError
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics import cvode
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
 
 needs_cvode = pytest.mark.skipif(not cvode.available(), reason="scikit-sundae not installed")
 SLED = TorsoMotion(translation=(HalfSine(-100.0, 0.06), ZeroProfile(), ZeroProfile()))

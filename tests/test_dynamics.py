@@ -9,9 +9,9 @@ import pinocchio as pin
 import pytest
 
 import pinneck
-from pinneck.dynamics import HybridDynamics, prescribed_base_aba
-from pinneck.excitation import AngleProfile, HalfSine, TorsoMotion, TorsoState, ZeroProfile
-from pinneck.simulate import NeckSystem
+from pinneck.physics.dynamics import HybridDynamics, prescribed_base_aba
+from pinneck.physics.excitation import AngleProfile, HalfSine, TorsoMotion, TorsoState, ZeroProfile
+from pinneck.physics.simulate import NeckSystem
 
 
 def _erd_urdf(relative: str) -> Path | None:
@@ -161,7 +161,7 @@ def _quiet_tissue(damped: bool) -> pinneck.TissueSet:
     c = 1.0 if damped else 0.0
     comp_t = dict(k0=2.0e3, k1=2.0e6, c0=5.0 * c, c1=0.0, xmin=-0.001, xmax=0.001)
     comp_r = dict(k0=20.0, k1=500.0, c0=0.05 * c, c1=0.0, xmin=-0.05, xmax=0.05)
-    return pinneck.tissue.tissue_from_dict({
+    return pinneck.physics.tissue.tissue_from_dict({
         "tissue": {"name": "energy", "unloading": "elastic"},
         "defaults": {**{k: comp_t for k in ("x", "y", "z")},
                      **{k: comp_r for k in ("rx", "ry", "rz")}},
@@ -169,7 +169,7 @@ def _quiet_tissue(damped: bool) -> pinneck.TissueSet:
     })
 
 
-def _potential(x: np.ndarray, p: pinneck.tissue.StopLawArrays) -> np.ndarray:
+def _potential(x: np.ndarray, p: pinneck.physics.tissue.StopLawArrays) -> np.ndarray:
     """Closed-form potential of the elastic stop law (xmin <= 0 <= xmax): V' = -F, so
     V = k0 x²/2 ± k1 [(x³ - xs³)/3 - xs (x² - xs²)/2] beyond a stop xs (+ for xmax, - for
     xmin, where the excess is xs - x)."""
@@ -245,8 +245,8 @@ def test_smooth_zero_unloading_dissipates(rng: np.random.Generator,
     0.1 m/s) keeps this explicit tight-tolerance run short."""
     from dataclasses import replace
 
-    from pinneck.tissue import Unloading
-    from pinneck.tissue.law import SMOOTH_ZERO_BAND
+    from pinneck.physics.tissue import Unloading
+    from pinneck.physics.tissue.law import SMOOTH_ZERO_BAND
 
     monkeypatch.setitem(SMOOTH_ZERO_BAND, "rotation", 5.0)
     monkeypatch.setitem(SMOOTH_ZERO_BAND, "translation", 0.1)

@@ -10,7 +10,7 @@ import pytest
 
 from pinneck import AngleProfile, HalfSine, TorsoMotion, ZeroProfile  # the package's names
 from pinneck.exceptions import InputError
-from pinneck.excitation import acceleration_table, delta_v_pulse, trapezoid
+from pinneck.physics.excitation import acceleration_table, delta_v_pulse, trapezoid
 
 
 def test_half_sine_integrals_are_closed_form() -> None:

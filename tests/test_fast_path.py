@@ -19,10 +19,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import pinneck
-from pinneck.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile, trapezoid
-from pinneck.simulate import NeckSystem
-from pinneck.tissue import Unloading, stop_force, stop_force_scalar
-from pinneck.tissue.law import StopLawArrays, StopLawEvaluator
+from pinneck.physics.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile, trapezoid
+from pinneck.physics.simulate import NeckSystem
+from pinneck.physics.tissue import Unloading, stop_force, stop_force_scalar
+from pinneck.physics.tissue.law import StopLawArrays, StopLawEvaluator
 
 T_TABLE = np.linspace(0.0, 0.3, 61)
 

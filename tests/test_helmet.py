@@ -1,4 +1,5 @@
-"""Tests of pinneck.helmet: helmet link, the seed's adjusted head, shell inertia, scenario key."""
+"""Tests of pinneck.occupant.helmet: helmet link, the seed's adjusted head, shell inertia, scenario.
+"""
 
 from __future__ import annotations
 
@@ -12,9 +13,9 @@ import yourdfpy
 
 import pinneck
 from pinneck.exceptions import ImpossibleInertiaError, InputError, ModelError
-from pinneck.helmet import DEFAULT_RADIUS, add_helmet, adjust_head, shell_inertia
-from pinneck.scenario import scenario_from_dict
-from pinneck.seed_tables import SEGMENTS
+from pinneck.occupant.helmet import DEFAULT_RADIUS, add_helmet, adjust_head, shell_inertia
+from pinneck.occupant.seed_tables import SEGMENTS
+from pinneck.physics.scenario import scenario_from_dict
 
 HEAD = SEGMENTS[-1]  # seed Table 11.1.1-11.1.4: 4.38 kg, mass centre (0.012, 0, 0.07) m
 

@@ -1,4 +1,4 @@
-"""Tests of pinneck.injury.bric."""
+"""Tests of pinneck.analysis.injury.bric."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from pinneck.analysis.injury import BRIC_CRITICAL, bric
+from pinneck.analysis.injury.bric import BricCritical
 from pinneck.exceptions import InputError
-from pinneck.injury import BRIC_CRITICAL, bric
-from pinneck.injury.bric import BricCritical
 
 T = np.arange(0.0, 0.2, 1e-4)
 

@@ -1,4 +1,4 @@
-"""Domains of the injury criteria (pinneck.injury.domains), and why NIC and Nkm are outside
+"""Domains of the injury criteria (pinneck.analysis.injury.domains), and why NIC and Nkm are outside
 theirs on the main job (NBDL 15 g frontal): the model's upper-neck loads are the head's own
 Newton-Euler wrench, and the volunteer's head kinematics give the same Nkm above 1."""
 
@@ -11,9 +11,8 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck.exceptions import InputError
-from pinneck.injury import evaluate, nkm
-from pinneck.injury.domains import (
+from pinneck.analysis.injury import evaluate, nkm
+from pinneck.analysis.injury.domains import (
     DIRECTIONS,
     DOMAINS,
     MIN_DELTA_V,
@@ -21,9 +20,10 @@ from pinneck.injury.domains import (
     given_pulse,
     pulse_direction,
 )
-from pinneck.results import read_injury
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.validation import load_nbdl
+from pinneck.analysis.validation import load_nbdl
+from pinneck.exceptions import InputError
+from pinneck.io.results import read_injury
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 T = np.linspace(0.0, 0.2, 2001)
 
@@ -85,7 +85,7 @@ def test_main_job_marks_nic_and_nkm_outside_their_domain(main_job, tmp_path) -> 
                      re.M)
     assert re.search(r"^pulse: frontal \(velocity change x -1\d\.\d", main_job.injury_output,
                      re.M)
-    from pinneck.viz.report import write_report
+    from pinneck.apps.viz.report import write_report
 
     folder = tmp_path / "out"
     shutil.copytree(main_job.folder, folder)
@@ -102,7 +102,7 @@ def test_main_job_marks_nic_and_nkm_outside_their_domain(main_job, tmp_path) -> 
     assert off.criteria["Nkm"].value == pytest.approx(nkm_row.value)
 
 
-def _head_wrench(result: pinneck.Result, head: pinneck.model.Body, iyy: float,
+def _head_wrench(result: pinneck.Result, head: pinneck.occupant.model.Body, iyy: float,
                  frame_angle: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Newton-Euler of the head in the sagittal plane: the force on the head from below in the
     frame turned by ``frame_angle`` about Y [N], and its moment about the head frame's origin

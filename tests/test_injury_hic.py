@@ -1,4 +1,4 @@
-"""Tests of pinneck.injury.hic: known answers, exactness, properties and bad input."""
+"""Tests of pinneck.analysis.injury.hic: known answers, exactness, properties and bad input."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
+from pinneck.analysis.injury import hic, hic15, hic36
 from pinneck.exceptions import InputError
-from pinneck.injury import hic, hic15, hic36
 
 FS = 100_000.0  # [Hz]
 T_REC = np.arange(0.0, 0.040 + 0.5 / FS, 1.0 / FS)

@@ -1,12 +1,12 @@
-"""Tests of pinneck.injury.neck: Nij, Nkm and NIC."""
+"""Tests of pinneck.analysis.injury.neck: Nij, Nkm and NIC."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
+from pinneck.analysis.injury import NIJ_INTERCEPTS, NKM_INTERCEPTS, NijIntercepts, nic, nij, nkm
 from pinneck.exceptions import InputError
-from pinneck.injury import NIJ_INTERCEPTS, NKM_INTERCEPTS, NijIntercepts, nic, nij, nkm
 
 T = np.arange(0.0, 0.4, 1e-4)  # 10 kHz, 0.4 s
 

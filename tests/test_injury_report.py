@@ -1,4 +1,4 @@
-"""Tests of pinneck.injury.report and the ``pinneck injury`` sub-command, on synthetic folders."""
+"""Tests of pinneck.analysis.injury.report and ``pinneck injury``, on synthetic folders."""
 
 from __future__ import annotations
 
@@ -12,13 +12,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pinneck.commands import injury as command
+from pinneck.analysis.injury import evaluate_results_dir as evaluate_folder
+from pinneck.analysis.injury import hic
+from pinneck.analysis.signals import SignalWarning, cfc_filter
+from pinneck.apps.commands import injury as command
 from pinneck.exceptions import InputError, NotFoundError
-from pinneck.injury import evaluate_results_dir as evaluate_folder
-from pinneck.injury import hic
-from pinneck.results import write_json
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.signals import SignalWarning, cfc_filter
+from pinneck.io.results import write_json
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 
 def make_results(folder: Path, *, fs: float = 20_000.0, drop: Iterable[str] = (),
@@ -244,8 +244,8 @@ def test_failed_write_leaves_the_old_report_and_no_temporary_file(tmp_path: Path
 
 def test_evaluate_works_in_memory(tmp_path: Path) -> None:
     """injury.evaluate(result) needs no folder: the same report as the folder's."""
-    from pinneck.injury import evaluate
-    from pinneck.results import Result
+    from pinneck.analysis.injury import evaluate
+    from pinneck.io.results import Result
 
     frame = make_results(tmp_path)
     t = frame["time_s"].to_numpy()

@@ -1,4 +1,4 @@
-"""Tests of pinneck.injury.tolerances: the TOML format, its validation, and the margins."""
+"""Tests of pinneck.analysis.injury.tolerances: the TOML format, its validation, and the margins."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pinneck.analysis.injury import joint_load_margins, load_tolerances, parse_tolerances
 from pinneck.exceptions import InputError
-from pinneck.injury import joint_load_margins, load_tolerances, parse_tolerances
 
 T = np.linspace(0.0, 0.1, 1001)
 

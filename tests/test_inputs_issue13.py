@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck.cli import main
+from pinneck.analysis.validation import load_nbdl
+from pinneck.apps.cli import main
 from pinneck.exceptions import InputError, ModelError
-from pinneck.simulate import IntegrationOptions
-from pinneck.validation import load_nbdl
+from pinneck.physics.simulate import IntegrationOptions
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import fuzzgen  # noqa: E402

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from pinneck import core
+from pinneck.physics import core
 
 REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
 pytestmark = pytest.mark.skipif(not core.available() and not REQUIRED,

@@ -1,4 +1,4 @@
-"""Tests of the ISO/TS 18571 rating (pinneck.validation.iso18571).
+"""Tests of the ISO/TS 18571 rating (pinneck.analysis.validation.iso18571).
 
 Expected numbers come from the definitions of the standard (as written in the module
 docstring), worked out by hand for curves built so that the answer is exact, or computed by
@@ -15,9 +15,9 @@ import math
 import numpy as np
 import pytest
 
+from pinneck.analysis.validation import load_nbdl, rate
+from pinneck.analysis.validation.iso18571 import Rating
 from pinneck.exceptions import InputError
-from pinneck.validation import load_nbdl, rate
-from pinneck.validation.iso18571 import Rating
 
 DT = 1e-4
 N = 1000  # 0.1 s at 10 kHz: the phase window is 0.2 N = 200 samples exactly

@@ -3,10 +3,10 @@ joints are drawn grey for want of a tolerance (on the main job)."""
 
 from __future__ import annotations
 
-from pinneck.injury.tolerances import parse_tolerances
-from pinneck.viz.controls import joint_label, load_key
-from pinneck.viz.loads import run_loads
-from pinneck.viz.results import load_run
+from pinneck.analysis.injury.tolerances import parse_tolerances
+from pinneck.apps.viz.controls import joint_label, load_key
+from pinneck.apps.viz.loads import run_loads
+from pinneck.apps.viz.results import load_run
 
 DRAWN = ["0:c1_head", "0:c2_c1", "0:c3_c2", "0:c7_c6", "0:torso_c7", "0:head"]
 

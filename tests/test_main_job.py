@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 import pinneck
+from pinneck.analysis.validation import load_nbdl
 from pinneck.exceptions import InputError
-from pinneck.records import SCHEMA
-from pinneck.results import HIGH_RATE_FILE, read_injury
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.validation import load_nbdl
+from pinneck.io.records import SCHEMA
+from pinneck.io.results import HIGH_RATE_FILE, read_injury
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 CRITERIA = ("HIC15", "HIC36", "Nij", "Nkm", "NIC", "BrIC")
 
@@ -48,7 +48,7 @@ def test_injury_filters_every_channel_without_a_warning(main_job) -> None:
 
 
 def test_report_shows_one_row_a_criterion(main_job, tmp_path) -> None:
-    from pinneck.viz.report import write_report
+    from pinneck.apps.viz.report import write_report
 
     folder = tmp_path / "out"
     shutil.copytree(main_job.folder, folder)
@@ -65,14 +65,14 @@ def test_report_shows_one_row_a_criterion(main_job, tmp_path) -> None:
 
 
 def test_plots_are_titled_by_the_scenario(main_job) -> None:
-    from pinneck.viz.plots import FIGURES
+    from pinneck.apps.viz.plots import FIGURES
 
     pngs = sorted(p.stem for p in (main_job.folder / "plots").glob("*.png"))
     assert pngs == sorted(FIGURES)
     svg = pytest.importorskip("matplotlib")  # noqa: F841 - drawing one figure as SVG below
-    from pinneck.viz.plots import head_acceleration
-    from pinneck.viz.results import load_run
-    from pinneck.viz.subject import load_subject
+    from pinneck.apps.viz.plots import head_acceleration
+    from pinneck.apps.viz.results import load_run
+    from pinneck.apps.viz.subject import load_subject
 
     run = load_run(main_job.folder)
     fig = head_acceleration(run, load_subject(run))
@@ -91,8 +91,8 @@ def test_main_job_is_the_validated_nbdl_case(main_job) -> None:
     """The scenario's head channels equal pinneck nbdl's for subject 1635 (same model, tissue,
     CFC 10 filter of the T1 tables, integration), and its peak resultant head acceleration is
     within 1.5x of the volunteer's (NBDL 1635 head_ax_g, head_az_g)."""
-    from pinneck.nbdl import options_for, run_nbdl
-    from pinneck.tissue import DEFAULT_TISSUE
+    from pinneck.analysis.nbdl import options_for, run_nbdl
+    from pinneck.physics.tissue import DEFAULT_TISSUE
 
     test = load_nbdl("1635")
     nbdl = run_nbdl(test, pinneck.load_model("head_neck", lock="plane"),

@@ -10,9 +10,9 @@ import pytest
 
 import pinneck
 from conftest import scaled_error
-from pinneck import seed_tables
 from pinneck.exceptions import ImpossibleInertiaError, ModelError, NotFoundError
-from pinneck.model import chain_equivalent
+from pinneck.occupant import seed_tables
+from pinneck.occupant.model import chain_equivalent
 
 
 def _sym(m: np.ndarray) -> np.ndarray:

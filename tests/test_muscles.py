@@ -1,4 +1,4 @@
-"""The lumped postural muscles (pinneck.muscles): forces, derivatives, energy, input errors."""
+"""The lumped postural muscles (pinneck.physics.muscles): forces, derivatives, energy, errors."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ import pytest
 
 import pinneck
 from pinneck.exceptions import InputError
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
-from pinneck.muscles import MuscleForces, MuscleParams, muscles_from_dict
-from pinneck.simulate import NeckSystem
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics.muscles import MuscleForces, MuscleParams, muscles_from_dict
+from pinneck.physics.simulate import NeckSystem
 from test_dynamics import _energy_history, _quiet_tissue, _rotating_motion
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

@@ -21,12 +21,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pinneck import cvode
-from pinneck.commands import nbdl as nbdl_cmd
+from pinneck.analysis.nbdl import RESPONSE_COLUMNS
+from pinneck.analysis.validation import bundled_nbdl_subjects, load_nbdl
+from pinneck.apps.commands import nbdl as nbdl_cmd
 from pinneck.exceptions import InputError
-from pinneck.nbdl import RESPONSE_COLUMNS
-from pinneck.results import Result
-from pinneck.validation import bundled_nbdl_subjects, load_nbdl
+from pinneck.io.results import Result
+from pinneck.physics import cvode
 
 THRESHOLDS = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65, "head_ax_g": 0.65}
 SUBJECT = "1637"
@@ -172,7 +172,7 @@ def test_t1_frame_reading_rotates_the_drive() -> None:
     at every sample (unfiltered, so the PCHIP table passes through the samples), the lab
     values where T1 has not turned, different ones where it has; a bad name is refused."""
     from pinneck import load_model
-    from pinneck.nbdl import nbdl_motion
+    from pinneck.analysis.nbdl import nbdl_motion
 
     test = load_nbdl(SUBJECT)
     model = load_model("head_neck", lock="plane")

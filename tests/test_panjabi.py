@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from pinneck.panjabi import (
+from pinneck.analysis.panjabi import (
     TOLERANCE,
     dynamic_rotation,
     fit_level,
@@ -15,10 +15,10 @@ from pinneck.panjabi import (
     quasi_static_rotation,
     virtual_test,
 )
-from pinneck.tissue import ComponentParams, Unloading, load_tissue
-from pinneck.tissue.law import stop_force_scalar
-from pinneck.validation import PANJABI_PLANES, load_panjabi
-from pinneck.viz.charts import plot_virtual_test
+from pinneck.analysis.validation import PANJABI_PLANES, load_panjabi
+from pinneck.apps.viz.charts import plot_virtual_test
+from pinneck.physics.tissue import ComponentParams, Unloading, load_tissue
+from pinneck.physics.tissue.law import stop_force_scalar
 
 # Hand-made stop: inside +-0.05 rad at 2 N·m/rad, k1 = 400 N·m/rad² beyond.
 P = ComponentParams(k0=2.0, k1=400.0, c0=0.1, c1=1.0, xmin=-0.08, xmax=0.05)

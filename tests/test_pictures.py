@@ -17,18 +17,18 @@ import pandas as pd
 import pytest
 from scipy.spatial.transform import Rotation
 
-from pinneck.cli import main
+from pinneck.analysis.injury import evaluate_results_dir
+from pinneck.apps.cli import main
+from pinneck.apps.viz.anatomy import anatomy, head_semi_axes
+from pinneck.apps.viz.framing import choose_view
+from pinneck.apps.viz.loads import run_loads
+from pinneck.apps.viz.poses import panel_times
+from pinneck.apps.viz.results import load_run
+from pinneck.apps.viz.urdf_visuals import load_visuals
 from pinneck.exceptions import InputError
-from pinneck.injury import evaluate_results_dir
-from pinneck.model import resolve_urdf
-from pinneck.scaling import factors_for, scale_urdf
-from pinneck.seed_tables import SEGMENTS
-from pinneck.viz.anatomy import anatomy, head_semi_axes
-from pinneck.viz.framing import choose_view
-from pinneck.viz.loads import run_loads
-from pinneck.viz.poses import panel_times
-from pinneck.viz.results import load_run
-from pinneck.viz.urdf_visuals import load_visuals
+from pinneck.occupant.model import resolve_urdf
+from pinneck.occupant.scaling import factors_for, scale_urdf
+from pinneck.occupant.seed_tables import SEGMENTS
 
 HEAD = next(s for s in SEGMENTS if s.name == "head")
 
@@ -187,7 +187,7 @@ def test_video_gif_and_bad_input(main_job, tmp_path):
                  "--fps", "5"]) == 0
     with Image.open(out) as gif:
         assert gif.size == (320, 240) and gif.n_frames > 10
-    from pinneck.viz.video import write_video
+    from pinneck.apps.viz.video import write_video
 
     with pytest.raises(InputError, match=r"\.mp4 or \.gif"):
         write_video(main_job.folder, tmp_path / "run.avi")

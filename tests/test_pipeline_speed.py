@@ -14,10 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pinneck import core
-from pinneck.results import Result, Series, _csv_text, load_result
-from pinneck.sweep import Sweep, grid, run_sweep
-from pinneck.validation.dtw import banded_dtw_path
+from pinneck.analysis.validation.dtw import banded_dtw_path
+from pinneck.apps.sweep import Sweep, grid, run_sweep
+from pinneck.io.results import Result, Series, _csv_text, load_result
+from pinneck.physics import core
 
 ROOT = Path(__file__).resolve().parents[1]
 needs_core = pytest.mark.skipif(not core.available(), reason="compiled core not built")
@@ -57,9 +57,9 @@ def test_csv_rows_are_the_same_bytes_as_one_format_per_value(rng) -> None:
 def test_core_high_rate_channels_are_criteria_channels_of_the_same_states() -> None:
     """A CORE run's high-rate series: criteria_channels' names in its order, and at the
     times both grids share the same values as the main channels (one core call for both)."""
-    from pinneck.channels import criteria_channels
-    from pinneck.scenario import scenario_from_dict
-    from pinneck.simulate import NeckSystem
+    from pinneck.physics.channels import criteria_channels
+    from pinneck.physics.scenario import scenario_from_dict
+    from pinneck.physics.simulate import NeckSystem
 
     sc = scenario_from_dict(TINY, base=ROOT)
     result = sc.run()
@@ -80,8 +80,8 @@ def test_core_high_rate_channels_are_criteria_channels_of_the_same_states() -> N
 
 
 def test_models_and_tissues_load_once_per_unchanged_file(tmp_path) -> None:
-    from pinneck.loadcache import cached_model, cached_tissue, clear
-    from pinneck.model import resolve_urdf
+    from pinneck.io.loadcache import cached_model, cached_tissue, clear
+    from pinneck.occupant.model import resolve_urdf
 
     clear()
     assert cached_model("head_neck", lock="plane") is cached_model("head_neck", lock="plane")
@@ -98,7 +98,7 @@ def test_models_and_tissues_load_once_per_unchanged_file(tmp_path) -> None:
 
 def test_a_bad_model_name_still_gets_the_loaders_message() -> None:
     from pinneck.exceptions import NotFoundError
-    from pinneck.loadcache import cached_model
+    from pinneck.io.loadcache import cached_model
 
     with pytest.raises(NotFoundError, match="no_such_model"):
         cached_model("no_such_model")
@@ -166,11 +166,11 @@ def test_banded_dtw_path_is_the_cell_by_cell_one(kind, rng) -> None:
 
 @needs_core
 def test_calibration_pool_gives_the_in_process_residuals() -> None:
-    from pinneck.calibration.parameters import start_point
-    from pinneck.calibration.pool import SubjectPool
-    from pinneck.calibration.search import evaluate
-    from pinneck.model import load_model
-    from pinneck.validation import load_nbdl
+    from pinneck.analysis.validation import load_nbdl
+    from pinneck.apps.calibration.parameters import start_point
+    from pinneck.apps.calibration.pool import SubjectPool
+    from pinneck.apps.calibration.search import evaluate
+    from pinneck.occupant.model import load_model
 
     model = load_model("head_neck", lock="plane")
     tests = [load_nbdl(s) for s in ("1636", "1637")]
@@ -191,7 +191,7 @@ def test_calibration_pool_gives_the_in_process_residuals() -> None:
 
 
 def test_figures_drawn_on_two_cores_are_the_same_files(main_job, tmp_path) -> None:
-    from pinneck.postprocess import write_outputs
+    from pinneck.apps.postprocess import write_outputs
 
     folders = {}
     for parallel in (True, False):
@@ -212,7 +212,7 @@ def test_figures_drawn_on_two_cores_are_the_same_files(main_job, tmp_path) -> No
 def test_run_writes_plots_and_replay_of_the_main_job(main_job) -> None:
     plots = main_job.folder / "plots"
     assert (main_job.folder / "replay.html").stat().st_size > 100_000
-    from pinneck.viz.plots import FIGURES
+    from pinneck.apps.viz.plots import FIGURES
 
     assert {f"{s}.png" for s in FIGURES} <= {p.name for p in plots.iterdir()}
 
@@ -223,8 +223,8 @@ def test_run_writes_plots_and_replay_of_the_main_job(main_job) -> None:
 
 @needs_core
 def test_parallel_sweep_equals_sequential_and_single_runs(tmp_path, capsys) -> None:
-    from pinneck.scenario import scenario_from_dict
-    from pinneck.sweep.spec import apply_parameters
+    from pinneck.apps.sweep.spec import apply_parameters
+    from pinneck.physics.scenario import scenario_from_dict
 
     runs = grid({"excitation.x.peak_g": [-6.0, -12.0, -18.0]})
     sweep = Sweep("tiny", TINY, ROOT, tuple(runs), injury=True)

@@ -21,7 +21,7 @@ pytest.importorskip("meshcat")
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import fuzzgen  # noqa: E402
-from pinneck.cli import main  # noqa: E402
+from pinneck.apps.cli import main  # noqa: E402
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
@@ -43,7 +43,7 @@ def _listeners(pids: set[int]) -> list[tuple[str, int, int]]:
 
 def _start(args: list[str]) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(SRC)}
-    proc = subprocess.Popen([sys.executable, "-m", "pinneck.cli", "replay", *args],
+    proc = subprocess.Popen([sys.executable, "-m", "pinneck.apps.cli", "replay", *args],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
     deadline = time.monotonic() + 90.0
     assert proc.stdout is not None

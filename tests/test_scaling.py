@@ -1,4 +1,4 @@
-"""Tests of pinneck.scaling: identity, dynamic similarity, presets, tissue factors, CLI."""
+"""Tests of pinneck.occupant.scaling: identity, dynamic similarity, presets, tissue factors, CLI."""
 
 from __future__ import annotations
 
@@ -12,11 +12,9 @@ import pinocchio as pin
 import pytest
 
 import pinneck
-from pinneck.commands import scale as scale_command
+from pinneck.apps.commands import scale as scale_command
 from pinneck.exceptions import InputError, NotFoundError
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
-from pinneck.muscles import MuscleParams
-from pinneck.scaling import (
+from pinneck.occupant.scaling import (
     PRESETS,
     ScaleFactors,
     factors_for,
@@ -24,7 +22,9 @@ from pinneck.scaling import (
     read_segment_factors,
     write_scaled,
 )
-from pinneck.tissue.params import PARAMETERS
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics.muscles import MuscleParams
+from pinneck.physics.tissue.params import PARAMETERS
 
 
 def _q(neck: pinneck.NeckModel, seed: int) -> np.ndarray:

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 import pinneck
-import pinneck.validation
-from pinneck.cli import main
+import pinneck.analysis.validation
+from pinneck.apps.cli import main
 from pinneck.exceptions import InputError
-from pinneck.scenario import scenario_from_dict
+from pinneck.physics.scenario import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 DEFAULT = EXAMPLES / "nbdl_15g_frontal.toml"
@@ -129,7 +129,7 @@ def test_cli_reports_bad_input_without_traceback(tmp_path: Path,
 
 
 def test_every_command_has_complete_help(capsys: pytest.CaptureFixture) -> None:
-    from pinneck.cli import COMMANDS, build_parser
+    from pinneck.apps.cli import COMMANDS, build_parser
 
     parser = build_parser()
     for name in COMMANDS:
@@ -144,13 +144,13 @@ def test_every_command_has_complete_help(capsys: pytest.CaptureFixture) -> None:
 def test_table_excitation_filter(tmp_path) -> None:
     """cfc = 10 on a table low-pass filters it with the SAE J211/1 phaseless filter
     (signals.cfc_filter, the function pinneck nbdl's T1 drive uses); a bad class is named."""
-    from pinneck.signals import cfc_filter
+    from pinneck.analysis.signals import cfc_filter
 
     table = {"kind": "table", "file": "pinneck:nbdl/subject-1635.csv", "time_column": "time_ms",
              "time_unit": "ms", "column": "t1_az_g", "unit": "g"}
     raw = scenario_from_dict({**SMALL, "excitation": {"z": table}})
     filtered = scenario_from_dict({**SMALL, "excitation": {"z": {**table, "cfc": 10}}})
-    test = pinneck.validation.load_nbdl("1635")
+    test = pinneck.analysis.validation.load_nbdl("1635")
     t = np.asarray(test.time_s)
     expected = cfc_filter(t, np.asarray(test.t1_acc_z), 10.0)
     at = t[10:-10:7]

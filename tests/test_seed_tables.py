@@ -9,15 +9,15 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck import seed_tables
 from pinneck.exceptions import ImpossibleInertiaError
+from pinneck.occupant import seed_tables
 
 URDF_DIR = Path(str(files("pinneck") / "data" / "urdf"))
 
 
 @pytest.mark.parametrize("with_jaw, name", [(False, "head_neck"), (True, "head_neck_jaw")])
 def test_shipped_urdf_matches_the_tables(with_jaw: bool, name: str) -> None:
-    # The shipped file must be exactly what `python -m pinneck.seed_tables` writes.
+    # The shipped file must be exactly what `python -m pinneck.occupant.seed_tables` writes.
     assert (URDF_DIR / f"{name}.urdf").read_text() == seed_tables.urdf_text(with_jaw=with_jaw)
 
 

@@ -1,4 +1,4 @@
-"""Tests of pinneck.signals: time checks and the SAE J211/1 CFC filter."""
+"""Tests of pinneck.analysis.signals: time checks and the SAE J211/1 CFC filter."""
 
 from __future__ import annotations
 
@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 from scipy import signal as sp_signal
 
-from pinneck.exceptions import InputError
-from pinneck.signals import (
+from pinneck.analysis.signals import (
     SignalWarning,
     cfc_coefficients,
     cfc_filter,
@@ -19,6 +18,7 @@ from pinneck.signals import (
     resultant,
     sample_rate,
 )
+from pinneck.exceptions import InputError
 
 FS = 20_000.0  # [Hz], at least 10 x CFC for every class (SAE J211/1)
 T = np.arange(0.0, 1.0, 1.0 / FS)

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import pinneck
-from pinneck import cvode
 from pinneck.exceptions import InputError, IntegrationError, NotFoundError
-from pinneck.excitation import HalfSine, TorsoMotion, ZeroProfile
+from pinneck.physics import cvode
+from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
 
 SLED = TorsoMotion(translation=(HalfSine(-100.0, 0.06), ZeroProfile(), ZeroProfile()))
 QUICK = pinneck.IntegrationOptions(t_end=0.08, rtol=1e-5, atol=1e-7, method="BDF",
@@ -95,8 +95,9 @@ def test_kinematic_channels_are_consistent(plane_run: pinneck.Result) -> None:
 def test_divergence_stops_with_time_and_joint(method: str) -> None:
     """A neck with no tissue at all under gravity and no preload collapses: the run must stop
     with a message naming the time and the joint, not return NaNs (solve_ivp's event, and
-    CVODE's root finding, :mod:`pinneck.cvode`, and the compiled core's, :mod:`pinneck.core`)."""
-    limp = pinneck.tissue.tissue_from_dict({"defaults": {
+    CVODE's root finding, :mod:`pinneck.physics.cvode`, and the compiled core's,
+    :mod:`pinneck.physics.core`)."""
+    limp = pinneck.physics.tissue.tissue_from_dict({"defaults": {
         c: dict(k0=0.0, k1=0.0, c0=0.0, c1=0.0, xmin=-1.0, xmax=1.0)
         for c in ("x", "y", "z", "rx", "ry", "rz")}}, source="limp.toml")
     neck = pinneck.load_model("head_neck", lock="plane")

@@ -27,7 +27,7 @@ def test_import_pinneck_loads_no_heavy_module():
 
 
 def test_help_loads_no_heavy_module():
-    code = ("import contextlib, io\nfrom pinneck.cli import main\n"
+    code = ("import contextlib, io\nfrom pinneck.apps.cli import main\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
             "    try:\n        main(['--help'])\n    except SystemExit:\n        pass")
     loaded = _modules_after(code)
@@ -35,9 +35,9 @@ def test_help_loads_no_heavy_module():
 
 
 def test_help_lists_every_command():
-    from pinneck.cli import COMMANDS
+    from pinneck.apps.cli import COMMANDS
 
-    out = subprocess.run([sys.executable, "-m", "pinneck.cli", "--help"], capture_output=True,
+    out = subprocess.run([sys.executable, "-m", "pinneck.apps.cli", "--help"], capture_output=True,
                          text=True, check=True).stdout
     for name in COMMANDS:
         assert f"    {name}" in out
@@ -52,7 +52,7 @@ def test_lazy_names_resolve_and_unknown_names_raise():
 
 
 def test_simulate_stays_the_function_after_its_module_is_imported():
-    code = ("import pinneck.simulate\nimport pinneck\n"
+    code = ("import pinneck.physics.simulate\nimport pinneck\n"
             "assert callable(pinneck.simulate), pinneck.simulate\nprint('ok')")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.stdout.strip() == "ok", out.stderr

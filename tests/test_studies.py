@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pinneck.seed_tables import JAW_OPENING_RANGE_DEG
-from pinneck.studies import pulse_table, run_helmet_study, run_jaw_study
+from pinneck.apps.studies import pulse_table, run_helmet_study, run_jaw_study
+from pinneck.occupant.seed_tables import JAW_OPENING_RANGE_DEG
 
 RTOL = 1e-3  # loose: trends only (the examples use 1e-4)
 #: Allowed penetration of the jaw stops [deg]: the stop law (Eqs 11.1.1-11.1.4) is compliant,
@@ -76,7 +76,7 @@ def test_example_script_writes_figures_and_peaks(tmp_path: Path,
 
 
 def test_pulse_tables_work_in_a_scenario() -> None:
-    from pinneck.scenario import scenario_from_dict
+    from pinneck.physics.scenario import scenario_from_dict
 
     sc = scenario_from_dict({"excitation": {"x": {
         "kind": "table", "file": "pinneck:pulses/fig_11_1_7.csv", "time_column": "time_ms",

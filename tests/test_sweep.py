@@ -10,8 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pinneck.exceptions import InputError
-from pinneck.sweep import (
+from pinneck.apps.sweep import (
     DONE_FILE,
     FAILED_FILE,
     Sweep,
@@ -23,6 +22,7 @@ from pinneck.sweep import (
     sweep_from_dict,
     sweep_tissue,
 )
+from pinneck.exceptions import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -186,7 +186,7 @@ def test_dask_local_cluster(tmp_path):
 
 
 def test_command_line(tmp_path, capsys):
-    from pinneck.commands import sweep as command
+    from pinneck.apps.commands import sweep as command
 
     spec = tmp_path / "spec.toml"
     spec.write_text(f"""

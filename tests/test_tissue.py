@@ -9,7 +9,7 @@ import pytest
 
 import pinneck
 from pinneck.exceptions import InputError, NotFoundError
-from pinneck.tissue import (
+from pinneck.physics.tissue import (
     StopLawArrays,
     Unloading,
     load_tissue,

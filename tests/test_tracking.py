@@ -1,4 +1,4 @@
-"""The replay's moving window (pinneck.viz.tracking) on the main job: it holds the whole model
+"""The replay's moving window (pinneck.apps.viz.tracking) on the main job: it holds the whole model
 at every frame, it is smaller than the fixed box of the whole sweep, and it moves smoothly.
 
 No browser: the window is checked against every vertex of every part (not only the hull the
@@ -10,12 +10,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pinneck.viz.anatomy import anatomy
-from pinneck.viz.framing import choose_view, event_frame, screen_boxes
-from pinneck.viz.motion import frame_times, link_poses
-from pinneck.viz.results import load_run
-from pinneck.viz.tracking import TORSO_IN_VIEW, event_track
-from pinneck.viz.urdf_visuals import load_visuals
+from pinneck.apps.viz.anatomy import anatomy
+from pinneck.apps.viz.framing import choose_view, event_frame, screen_boxes
+from pinneck.apps.viz.motion import frame_times, link_poses
+from pinneck.apps.viz.results import load_run
+from pinneck.apps.viz.tracking import TORSO_IN_VIEW, event_track
+from pinneck.apps.viz.urdf_visuals import load_visuals
 
 ASPECT, BAR = 4.0 / 3.0, 0.06
 

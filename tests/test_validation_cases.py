@@ -18,17 +18,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pinneck.commands import validate as validate_cmd
+from pinneck.analysis.validation.case import bundled_cases, load_case
+from pinneck.analysis.validation.derived import base_load, model_signal
+from pinneck.analysis.validation.rating import CaseRating, read_case_rating
+from pinneck.analysis.validation.reference import RawCurve, reduce
+from pinneck.analysis.validation.run_case import rate_case
+from pinneck.apps.commands import validate as validate_cmd
 from pinneck.exceptions import InputError
-from pinneck.records import SCHEMA
-from pinneck.results import Result
-from pinneck.scenario import load_scenario
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.validation.case import bundled_cases, load_case
-from pinneck.validation.derived import base_load, model_signal
-from pinneck.validation.rating import CaseRating, read_case_rating
-from pinneck.validation.reference import RawCurve, reduce
-from pinneck.validation.run_case import rate_case
+from pinneck.io.records import SCHEMA
+from pinneck.io.results import Result
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
+from pinneck.physics.scenario import load_scenario
 
 CASES = Path(str(files("pinneck") / "data" / "cases"))
 SHIPPED = json.loads((CASES / "ratings.json").read_text())
@@ -63,10 +63,10 @@ def test_ratings_do_not_drop_below_shipped(name):
 
 def test_nbdl_case_is_pinneck_nbdl(tmp_path):
     """The NBDL case rates exactly as `pinneck nbdl` (the same drive, filter and rating)."""
-    from pinneck.model import load_model
-    from pinneck.nbdl import rate_response, response, run_nbdl
-    from pinneck.tissue import load_tissue
-    from pinneck.validation import load_nbdl
+    from pinneck.analysis.nbdl import rate_response, response, run_nbdl
+    from pinneck.analysis.validation import load_nbdl
+    from pinneck.occupant.model import load_model
+    from pinneck.physics.tissue import load_tissue
 
     case = load_case(CASES / "nbdl_15g_1636.toml")
     rows = rate_case(case)
@@ -145,7 +145,7 @@ def test_posture_is_a_static_equilibrium(rest_run):
 
 def test_base_load_at_rest_is_the_weight(rest_run):
     """At rest the base carries the weight of every body above T1 (the URDF masses)."""
-    from pinneck.model import load_model
+    from pinneck.occupant.model import load_model
 
     neck = load_model("head_neck", lock="plane")
     mass = sum(neck.model.inertias[c.joint_id].mass for c in neck.connections)

@@ -1,4 +1,4 @@
-"""Tests of the reference data loaders (pinneck.validation.nbdl_data, .panjabi_data).
+"""Tests of the reference data loaders (pinneck.analysis.validation.nbdl_data, .panjabi_data).
 
 Raw values are read independently of the loader: with the csv module, from the files found
 through importlib.resources, and some are quoted from the file text. Expected facts about
@@ -16,9 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pinneck.exceptions import InputError, NotFoundError
-from pinneck.seed_tables import STANDARD_GRAVITY
-from pinneck.validation import (
+from pinneck.analysis.validation import (
     NBDL_CHANNELS,
     NBDL_COLUMNS,
     PANJABI_LEVEL_JOINTS,
@@ -32,6 +30,8 @@ from pinneck.validation import (
     nbdl_corridor,
     nbdl_data,
 )
+from pinneck.exceptions import InputError, NotFoundError
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 NBDL_DIR = files("pinneck").joinpath("data", "nbdl")
 PANJABI_DIR = files("pinneck").joinpath("data", "panjabi")

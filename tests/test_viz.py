@@ -1,4 +1,4 @@
-"""Tests of pinneck.viz without a browser: results loading, motion, plots, replay HTML, report."""
+"""Tests of pinneck.apps.viz without a browser: results, motion, plots, replay HTML, report."""
 
 from __future__ import annotations
 
@@ -12,16 +12,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pinneck.commands import plot as plot_cmd
-from pinneck.commands import replay as replay_cmd
-from pinneck.commands import report as report_cmd
+from pinneck.apps.commands import plot as plot_cmd
+from pinneck.apps.commands import replay as replay_cmd
+from pinneck.apps.commands import report as report_cmd
+from pinneck.apps.viz.demo import write_demo_run
+from pinneck.apps.viz.motion import frame_times, link_poses
+from pinneck.apps.viz.plots import FIGURES, head_angular, joint_coordinates, make_plots
+from pinneck.apps.viz.results import load_run
+from pinneck.apps.viz.subject import load_subject
+from pinneck.apps.viz.urdf_visuals import load_visuals
 from pinneck.exceptions import InputError, NotFoundError, PinneckError
-from pinneck.viz.demo import write_demo_run
-from pinneck.viz.motion import frame_times, link_poses
-from pinneck.viz.plots import FIGURES, head_angular, joint_coordinates, make_plots
-from pinneck.viz.results import load_run
-from pinneck.viz.subject import load_subject
-from pinneck.viz.urdf_visuals import load_visuals
 
 MESSAGE = "pinneck replay needs meshcat: pip install 'pinneck[viz]'"
 
@@ -199,15 +199,15 @@ def test_plots_tolerate_missing_channels(tmp_path):
 @pytest.fixture(scope="module")
 def replay_page(runs):
     pytest.importorskip("meshcat")
-    from pinneck.viz.replay import write_replay_html
+    from pinneck.apps.viz.replay import write_replay_html
 
     path = write_replay_html(runs["nbdl"], runs["nbdl"] / "replay.html", speed=0.1)
     return path
 
 
 def test_replay_html_sends_geometry_once(runs, replay_page):
-    from pinneck.viz.anatomy import anatomy
-    from pinneck.viz.static import decode_commands
+    from pinneck.apps.viz.anatomy import anatomy
+    from pinneck.apps.viz.static import decode_commands
 
     page = replay_page.read_text()
     commands = decode_commands(page)
@@ -220,7 +220,7 @@ def test_replay_html_sends_geometry_once(runs, replay_page):
     (animation,) = [c for c in commands if c["type"] == "set_animation"]
     clips = animation["animations"]
     # 9 links, the NBDL subject's head axis and the view's window (the scene root moves so
-    # that the window follows the event, pinneck.viz.tracking)
+    # that the window follows the event, pinneck.apps.viz.tracking)
     assert len(clips) == 11
     assert clips[-2]["path"].endswith("/reference_head")
     assert clips[-1]["path"] == "/meshcat/pinneck"
@@ -238,8 +238,8 @@ def test_replay_html_sends_geometry_once(runs, replay_page):
 
 def test_replay_decimation_and_compare(runs):
     pytest.importorskip("meshcat")
-    from pinneck.viz.replay import replay_html
-    from pinneck.viz.static import decode_commands
+    from pinneck.apps.viz.replay import replay_html
+    from pinneck.apps.viz.static import decode_commands
 
     small = decode_commands(replay_html(runs["nbdl"], fps=100))
     anim = next(c for c in small if c["type"] == "set_animation")
@@ -291,9 +291,9 @@ def test_static_export_matches_meshcat_server(runs):
     the root's animation first), after the objects its tracks bind to.
     """
     meshcat = pytest.importorskip("meshcat")
-    from pinneck.viz.replay import ReplayOptions, _prepare
-    from pinneck.viz.scene import build_scene
-    from pinneck.viz.static import decode_commands, static_visualizer
+    from pinneck.apps.viz.replay import ReplayOptions, _prepare
+    from pinneck.apps.viz.scene import build_scene
+    from pinneck.apps.viz.static import decode_commands, static_visualizer
 
     placed, times = _prepare([runs["nbdl"]], ReplayOptions(
         layout="side", offset=0.45, opacity=0.4, fps=50.0, speed=1.0, repetitions=1))
@@ -318,7 +318,7 @@ def test_static_export_matches_meshcat_server(runs):
 
 def test_replay_without_meshcat_says_how_to_install(runs, monkeypatch):
     _no_meshcat(monkeypatch)
-    from pinneck.viz.replay import MeshcatMissingError, replay_html
+    from pinneck.apps.viz.replay import MeshcatMissingError, replay_html
 
     args = _parser(replay_cmd).parse_args(["replay", str(runs["nbdl"])])
     with pytest.raises(MeshcatMissingError) as err:
@@ -346,7 +346,7 @@ def test_report_is_one_offline_file(runs, plotted, capsys):
 
 def test_report_link_and_without_meshcat(runs, plotted, tmp_path, monkeypatch):
     pytest.importorskip("meshcat")
-    from pinneck.viz.report import write_report
+    from pinneck.apps.viz.report import write_report
 
     out = write_report(runs["nbdl"], tmp_path / "rep.html", replay="link", fps=50)
     assert (tmp_path / "replay.html").is_file() and 'src="replay.html"' in out.read_text()
@@ -362,7 +362,7 @@ def test_report_link_and_without_meshcat(runs, plotted, tmp_path, monkeypatch):
 
 
 def test_report_survives_a_missing_mesh(runs, plotted, tmp_path):
-    from pinneck.viz.report import write_report
+    from pinneck.apps.viz.report import write_report
 
     broken = tmp_path / "broken"
     shutil.copytree(runs["nbdl"], broken)
@@ -386,7 +386,7 @@ def test_commands_have_complete_help():
 
 def test_main_job_pictures_name_the_published_folder(main_job):
     """The replay and figures are written while the folder is staged (.out.partial-XXXX)."""
-    from pinneck.staging import published_name
+    from pinneck.io.staging import published_name
 
     assert published_name(main_job.folder.parent / ".out.partial-ab_12") == "out"
     assert published_name(main_job.folder) == main_job.folder.name

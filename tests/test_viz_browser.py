@@ -1,6 +1,6 @@
 """Real-browser tests of the offline replay and the report (headless Chromium).
 
-Chromium is driven over the DevTools protocol on a pipe (:mod:`pinneck.viz.browser`), so no
+Chromium is driven over the DevTools protocol on a pipe (:mod:`pinneck.apps.viz.browser`), so no
 Python package and no browser download is needed. Skipped when no Chromium is installed, unless
 the environment variable CI is set (then absence fails). Set PINNECK_SCREENSHOT_DIR to keep the
 screenshots. The acceptance tests of issue 16 open the main job's own ``replay.html`` (the
@@ -21,11 +21,11 @@ import pytest
 pytest.importorskip("meshcat")
 Image = pytest.importorskip("PIL.Image")
 
-from pinneck.results import read_injury  # noqa: E402
-from pinneck.viz.browser import Browser, find_chromium  # noqa: E402
-from pinneck.viz.demo import write_demo_run  # noqa: E402
-from pinneck.viz.replay import write_replay_html  # noqa: E402
-from pinneck.viz.report import write_report  # noqa: E402
+from pinneck.apps.viz.browser import Browser, find_chromium  # noqa: E402
+from pinneck.apps.viz.demo import write_demo_run  # noqa: E402
+from pinneck.apps.viz.replay import write_replay_html  # noqa: E402
+from pinneck.apps.viz.report import write_report  # noqa: E402
+from pinneck.io.results import read_injury  # noqa: E402
 
 
 def _chromium() -> str:
@@ -185,7 +185,7 @@ def test_main_replay_fills_the_view(browser, main_replay, shots):
     Issue 16 asks for at least 30 %. The view (orthographic, following T1's translation) is a
     window as tall as the model is at its tallest instant (upright: the head's top to 35 mm
     below T1, 340 mm with the margins in the main job), not the head's whole 383 mm sweep; it
-    dips with the chin at full flexion (:mod:`pinneck.viz.tracking`). Measured in Chromium:
+    dips with the chin at full flexion (:mod:`pinneck.apps.viz.tracking`). Measured in Chromium:
     30.6 % (upright, before and as the head starts to move) to 34.9 % (full flexion), mean
     32.7 % at 10 ms steps; the fixed view of the whole sweep it replaces gave 27.0 to 28.9 %
     (12 % before the issue). A pixel is the model's where the same view with the model hidden
@@ -343,9 +343,9 @@ def test_colour_tracks_colour_meshcats_own_page(browser, main_job, tmp_path):
     has no pinneck script): meshcat's own animation controls play them with the motion."""
     import json
 
-    from pinneck.viz.replay import LOOP, ReplayOptions, _prepare
-    from pinneck.viz.scene import build_scene
-    from pinneck.viz.static import static_visualizer
+    from pinneck.apps.viz.replay import LOOP, ReplayOptions, _prepare
+    from pinneck.apps.viz.scene import build_scene
+    from pinneck.apps.viz.static import static_visualizer
 
     placed, times = _prepare([main_job.folder], ReplayOptions())
     vis = static_visualizer("meshcat's page")
@@ -377,7 +377,7 @@ def test_live_viewer_serves_the_page_controls_and_colours(browser, main_job, sho
     import sys
 
     src = Path(__file__).resolve().parents[1] / "src"
-    proc = subprocess.Popen([sys.executable, "-m", "pinneck.cli", "replay", str(main_job.folder)],
+    proc = subprocess.Popen([sys.executable, "-m", "pinneck", "replay", str(main_job.folder)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             env={**os.environ, "PYTHONPATH": str(src)})
     try:

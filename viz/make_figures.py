@@ -23,9 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from pinneck.cli import main as pinneck
-from pinneck.viz.browser import Browser, find_chromium
-from pinneck.viz.replay import write_replay_html
+from pinneck.apps.cli import main as pinneck
+from pinneck.apps.viz.browser import Browser, find_chromium
+from pinneck.apps.viz.replay import write_replay_html
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "figures"

@@ -1,9 +1,9 @@
-"""Demo of pinneck.viz: two synthetic runs (with and without a helmet) replayed side by side.
+"""Demo of pinneck.apps.viz: two synthetic runs (with and without a helmet) replayed side by side.
 
     python viz/replay_demo.py --html     # writes DIR/replay.html and DIR/no_helmet/report.html
     python viz/replay_demo.py            # starts a meshcat viewer (Ctrl-C to stop)
 
-The runs are kinematic (pinneck.viz.demo), not simulations: they exist to show the viewer.
+The runs are kinematic (pinneck.apps.viz.demo), not simulations: they exist to show the viewer.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from pinneck.viz import serve_replay, write_demo_run, write_replay_html, write_report
+from pinneck.apps.viz import serve_replay, write_demo_run, write_replay_html, write_report
 
 
 def main(argv: list[str] | None = None) -> int:

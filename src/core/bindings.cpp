@@ -76,7 +76,7 @@ using ScipyBdf = pinneck::Bdf<pinneck::NeckCore>;
 }  // namespace
 
 NB_MODULE(_core, m) {
-  m.doc() = "pinneck's compiled core (C++17 on Pinocchio's C++ API): see pinneck.core";
+  m.doc() = "pinneck's compiled core (C++17 on Pinocchio's C++ API): see pinneck.physics.core";
   m.attr("PINOCCHIO_VERSION") = PINNECK_PINOCCHIO_VERSION;
 
   nb::class_<pinneck::Profile>(m, "Profile")

@@ -1,4 +1,4 @@
-// The output channels of pinneck's compiled core (twin of pinneck.channels.compute_channels):
+// The output channels of pinneck's compiled core (twin of pinneck.physics.channels.compute_channels):
 // kinematics of the frames, the head relative to the torso, the muscle moment and the joint
 // loads by inverse dynamics, one row per output sample.
 #include <vector>

@@ -22,8 +22,8 @@ struct NeckCore::Impl {
   Motion motion;
   int n = 0;
   pin::Model model;  // the model (composite joints): free flyer first
-  pin::Model chain;  // its chain equivalent (pinneck.model.chain_equivalent)
-  pin::Model fixed;  // the model's fixed-base twin (pinneck.dynamics.fixed_base_equivalent)
+  pin::Model chain;  // its chain equivalent (pinneck.occupant.model.chain_equivalent)
+  pin::Model fixed;  // the model's fixed-base twin (pinneck.physics.dynamics.fixed_base_equivalent)
   pin::Data data, fdata, mdata, ddata;
   Vec q, v, tau, fq, fv, ftau;
   double torso_t = std::numeric_limits<double>::quiet_NaN();

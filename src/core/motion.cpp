@@ -1,4 +1,4 @@
-// The prescribed torso motion of pinneck's compiled core (twins of pinneck.excitation's
+// The prescribed torso motion of pinneck's compiled core (twins of pinneck.physics.excitation's
 // FastPoly, HalfSine, SplineProfile, AngleProfile and TorsoMotion.state_values): no
 // Pinocchio here, so this file compiles in seconds.
 #include <algorithm>

@@ -1,5 +1,5 @@
 // pinneck's compiled core: the right-hand side of the neck's equations of motion and its
-// Jacobian on Pinocchio's C++ API (the compiled twin of pinneck.simulate.NeckSystem).
+// Jacobian on Pinocchio's C++ API (the compiled twin of pinneck.physics.simulate.NeckSystem).
 //
 // This header holds no Pinocchio include (pimpl), so that only neck_core.cpp pays for
 // Pinocchio's templates at compile time.
@@ -16,7 +16,7 @@ using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
 using IVec = Eigen::VectorXi;
 
-// One scalar piecewise polynomial (scipy PPoly as pinneck.excitation.profiles.FastPoly):
+// One scalar piecewise polynomial (scipy PPoly as pinneck.physics.excitation.profiles.FastPoly):
 // breakpoints x (m + 1) and, per piece, the coefficients highest degree first.
 struct Poly {
   std::vector<double> x;
@@ -37,7 +37,7 @@ struct Profile {
   void avp(double t, double& acc, double& vel, double& pos);
 };
 
-// The torso's rotation angle [rad] (AngleProfile; plus offset: pinneck.posture.OffsetAngle).
+// The torso's rotation angle [rad] (AngleProfile; plus offset: pinneck.occupant.posture.OffsetAngle).
 struct Angle {
   bool none = true;
   double offset = 0.0;  // start angle [rad] added to the profile
@@ -56,7 +56,7 @@ struct Motion {
   void state(double t, double* out);
 };
 
-// Model description handed over from Python (pinneck.core.spec_of).
+// Model description handed over from Python (pinneck.physics.core.spec_of).
 // A Pinocchio model as arrays: per joint 1.. its number of components and their types
 // (0 free flyer, 1-3 RX RY RZ, 4-6 PX PY PZ; more than one component: a composite joint),
 // its parent (0: universe), its placement and its body's inertia.
@@ -82,7 +82,7 @@ struct Spec {
   int head_joint = 0;  // joint of the head (model)
   IVec off;          // velocity columns that do not support the head
   Vec limits;        // (n,) divergence limit per coordinate [m or rad]
-  Vec q0;            // (n,) the start posture, the stop law's neutral (pinneck.posture)
+  Vec q0;            // (n,) the start posture, the stop law's neutral (pinneck.occupant.posture)
 };
 
 class NeckCore {
@@ -111,7 +111,7 @@ class NeckCore {
   // Divergence event 1 - max |q_i| / limit_i (-inf when not finite).
   double event(const Vec& y) const;
   void torso(double t, double* out);
-  // Channels at the output times (pinneck.channels.compute_channels): per frame (parent
+  // Channels at the output times (pinneck.physics.channels.compute_channels): per frame (parent
   // joint, placement) pos, vel, acc (classical), rot (from the first sample), angvel,
   // angacc in the world frame (18 numbers); then the head's rotation relative to the torso
   // (frames rel_a, rel_b), the muscle moment (3) and per joint in load_joints the load

@@ -10,29 +10,28 @@ The main entry points::
     result = pinneck.simulate(model, tissue, motion)
     result["head.rot.y"]                               # head flexion [rad]
     result.save("out/")
-"""
 
-import sys
-import types
+The package by concept (docs/architecture.md): ``pinneck.occupant`` (the URDF chain, helmets,
+scaling), ``pinneck.physics`` (tissue, muscles, excitation, contacts, dynamics, integrators,
+scenarios), ``pinneck.io`` (the results folder and its records), ``pinneck.analysis``
+(filters, injury criteria, validation) and ``pinneck.apps`` (command line, studies, sweeps,
+calibration, pictures).
+"""
 
 from pinneck._version import __version__
 
 #: Public names and the modules that define them, imported on first use (PEP 562) so that
 #: ``import pinneck`` and ``pinneck --help`` stay fast (scipy, Pinocchio and yourdfpy load
 #: only when a name that needs them is touched).
-_LAZY: dict[str, str] = {
-    "AngleProfile": "pinneck.excitation", "HalfSine": "pinneck.excitation",
-    "TorsoMotion": "pinneck.excitation", "ZeroProfile": "pinneck.excitation",
-    "acceleration_table": "pinneck.excitation", "delta_v_pulse": "pinneck.excitation",
-    "trapezoid": "pinneck.excitation",
-    "NeckModel": "pinneck.model", "bundled_models": "pinneck.model",
-    "load_model": "pinneck.model",
-    "Result": "pinneck.results",
-    "Scenario": "pinneck.scenario", "load_scenario": "pinneck.scenario",
-    "IntegrationOptions": "pinneck.simulate", "simulate": "pinneck.simulate",
-    "TissueSet": "pinneck.tissue", "Unloading": "pinneck.tissue",
-    "bundled_tissues": "pinneck.tissue", "load_tissue": "pinneck.tissue",
-}
+_LAZY: dict[str, str] = {name: module for module, names in {
+    "pinneck.occupant.model": ("NeckModel", "bundled_models", "load_model"),
+    "pinneck.physics.excitation": ("AngleProfile", "HalfSine", "TorsoMotion", "ZeroProfile",
+                                   "acceleration_table", "delta_v_pulse", "trapezoid"),
+    "pinneck.physics.scenario": ("Scenario", "load_scenario"),
+    "pinneck.physics.simulate": ("IntegrationOptions", "simulate"),
+    "pinneck.physics.tissue": ("TissueSet", "Unloading", "bundled_tissues", "load_tissue"),
+    "pinneck.io.results": ("Result",),
+}.items() for name in names}
 
 
 def __getattr__(name: str) -> object:
@@ -50,23 +49,6 @@ def __getattr__(name: str) -> object:
 def __dir__() -> list[str]:
     """Public names, the lazy ones included."""
     return sorted(set(globals()) | set(_LAZY))
-
-
-class _Package(types.ModuleType):
-    """The package's module type: ``pinneck.simulate`` stays the function.
-
-    Importing the submodule ``pinneck.simulate`` sets the package's attribute of that name to
-    the submodule; a name in ``_LAZY`` that a submodule of the same name shadows is set to
-    the submodule's member instead (as ``from pinneck.simulate import simulate`` did).
-    """
-
-    def __setattr__(self, name: str, value: object) -> None:
-        if isinstance(value, types.ModuleType) and _LAZY.get(name) == value.__name__:
-            value = getattr(value, name)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package
 
 
 __all__ = [

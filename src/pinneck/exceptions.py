@@ -128,7 +128,7 @@ class BudgetError(IntegrationError):
 
     Attributes:
         limit: Name of the limit (``max_steps``, ``time_budget_s``...), an
-            :class:`~pinneck.simulate.IntegrationOptions` field.
+            :class:`~pinneck.physics.simulate.IntegrationOptions` field.
         value: The limit's value.
     """
 

@@ -96,7 +96,7 @@ def classify(case: Case, tmp: Path, value: Any, exc: BaseException | None) -> tu
                 return "vague", last[:200]
             return "error", last[:200]
         if out is not None and (out / "channels.csv").exists():
-            from pinneck.results import Result
+            from pinneck.io.results import Result
 
             why = _absurd(Result.load(out).channels)
             if why:
@@ -154,9 +154,9 @@ def run_case(case: Case, timeout: float) -> tuple[str, str, float]:
 def warm_up() -> None:
     """Import what the children use, once, in the parent (forked children inherit it)."""
     import pinneck  # noqa: F401
-    import pinneck.cli  # noqa: F401
-    import pinneck.scenario  # noqa: F401
-    from pinneck.cli import build_parser
+    import pinneck.apps.cli  # noqa: F401
+    import pinneck.physics.scenario  # noqa: F401
+    from pinneck.apps.cli import build_parser
 
     build_parser()
     _ = sys.modules

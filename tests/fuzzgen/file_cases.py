@@ -37,13 +37,13 @@ class Case:
 
 
 def _api_scenario(path: Path) -> Any:
-    from pinneck.scenario import load_scenario
+    from pinneck.physics.scenario import load_scenario
 
     return load_scenario(path).run()
 
 
 def _cli(argv: list[str]) -> Any:
-    from pinneck.cli import main
+    from pinneck.apps.cli import main
 
     err = io.StringIO()
     try:

@@ -16,11 +16,11 @@ from fuzzgen.mutate import _csv_rows, base_scenario, mutate_bytes, mutate_table,
 
 def api_cases(rng: random.Random, n: int) -> list[Case]:
     import pinneck
-    from pinneck import excitation as ex
-    from pinneck.helmet import add_helmet
-    from pinneck.scenario import scenario_from_dict
-    from pinneck.simulate import IntegrationOptions
-    from pinneck.validation import load_nbdl
+    from pinneck.analysis.validation import load_nbdl
+    from pinneck.occupant.helmet import add_helmet
+    from pinneck.physics import excitation as ex
+    from pinneck.physics.scenario import scenario_from_dict
+    from pinneck.physics.simulate import IntegrationOptions
 
     def motion() -> Any:
         return ex.TorsoMotion((ex.HalfSine(-147.0, 0.1, 0.0), ex.ZeroProfile(),

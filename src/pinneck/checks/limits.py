@@ -3,17 +3,18 @@
 One place for the numbers; ``docs/inputs.md`` gives the same table with the reasons. Each
 bound is far outside what a human head and neck (or the equipment and crash pulses they meet)
 can have, so a value beyond it is a typo, a wrong unit or a broken file, never a study. The
-bounds come from the seed's own tables (Tables 11.1.1 to 11.1.4, :mod:`pinneck.seed_tables`),
-the shipped tissue set (``data/tissue/nbdl_calibrated.toml``) and standard anthropometry and
-crash-test practice, as each comment says. The run budgets (``max_t_end`` ...) are defaults
-of :class:`pinneck.simulate.IntegrationOptions`, raised per run.
+bounds come from the seed's own tables (Tables 11.1.1 to 11.1.4,
+:mod:`pinneck.occupant.seed_tables`), the shipped tissue set (``data/tissue/nbdl_calibrated.toml``)
+and standard anthropometry and crash-test practice, as each comment says. The run budgets
+(``max_t_end`` ...) are defaults of :class:`pinneck.physics.simulate.IntegrationOptions`, raised per
+run.
 """
 
 from __future__ import annotations
 
 import math
 
-from pinneck.seed_tables import STANDARD_GRAVITY
+from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 # --------------------------------------------------------------------------- bodies (URDF)
 #: Largest mass of one body [kg]. The seed's torso (B1, Table 11.1.1) is 49.1 kg; the trunk
@@ -78,8 +79,8 @@ MAX_MEASURED: dict[str, float] = {"g": 200.0, "mm": 1000.0, "deg": 360.0, "rad/s
 
 # --------------------------------------------------------------------------- tissue
 #: Largest stop-law constants, per component kind (translations / rotations), in the units of
-#: pinneck.tissue.units_of. Each is 100x (or more) beyond the stiffest and most damped values
-#: shipped or measured: the shipped set's translational k0 is 6e4 N/m (Moroney et al. 1988
+#: pinneck.physics.tissue.units_of. Each is 100x (or more) beyond the stiffest and most damped
+#: values shipped or measured: the shipped set's translational k0 is 6e4 N/m (Moroney et al. 1988
 #: shear, ~60 N/mm; axial compression ~1.3e6 N/m) and k1 up to 2e8 N/m², its rotational k0
 #: 0.05-0.9 N·m/rad, k1 up to 7e3 N·m/rad², c0 5.5 N·m·s/rad, c1 844 N·m·s/rad².
 MAX_TISSUE: dict[str, dict[str, float]] = {
@@ -89,7 +90,7 @@ MAX_TISSUE: dict[str, dict[str, float]] = {
 #: The stops xmin, xmax are not bounded: a wide stop is a limp joint, which the divergence
 #: check (translation_limit, rotation_limit) stops with the time and the joint.
 
-#: Largest constants of the lumped postural muscles (pinneck.muscles), in N·m/rad, N·m·s/rad
+#: Largest constants of the lumped postural muscles (pinneck.physics.muscles), in N·m/rad, N·m·s/rad
 #: and N·m: the shipped fit is kp 150, kd 13, max_moment 28 N·m; the neck's maximal voluntary
 #: extension moment is of order 30-60 N·m (Vasavada et al. 2001, Spine 26:1904), so 500 N·m
 #: is no neck, and gains 100x the fit's are no reflex.

@@ -2,8 +2,8 @@
 
 ``channels.csv`` must be UTF-8 CSV with a ``time_s`` column and a number in every cell (the
 1-based line and column of the first that is not are named); ``meta.json`` must be UTF-8
-JSON. The readers of :mod:`pinneck.viz.results`, :mod:`pinneck.injury.channels` and
-:meth:`pinneck.results.Result.load` read through these.
+JSON. The readers of :mod:`pinneck.apps.viz.results`, :mod:`pinneck.analysis.injury.channels` and
+:meth:`pinneck.io.results.Result.load` read through these.
 """
 
 from __future__ import annotations

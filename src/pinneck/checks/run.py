@@ -29,7 +29,7 @@ def how_to_raise(key: str) -> str:
 
 
 def check_options(opts: Any, source: str = "integration") -> None:
-    """Check :class:`~pinneck.simulate.IntegrationOptions` beyond positivity.
+    """Check :class:`~pinneck.physics.simulate.IntegrationOptions` beyond positivity.
 
     Raises:
         InputError: A tolerance out of range, ``t_end`` beyond ``max_t_end``, more output
@@ -72,15 +72,15 @@ def check_simulate_args(neck: Any, tissue: Any, motion: Any, options: Any) -> No
     Raises:
         InputError: An argument of the wrong type, naming it and the type expected.
     """
-    from pinneck.excitation import TorsoMotion
-    from pinneck.model import NeckModel
-    from pinneck.simulate import IntegrationOptions
-    from pinneck.tissue import TissueSet
+    from pinneck.occupant.model import NeckModel
+    from pinneck.physics.excitation import TorsoMotion
+    from pinneck.physics.simulate import IntegrationOptions
+    from pinneck.physics.tissue import TissueSet
 
     for key, value, kind, allowed in (
             ("neck", neck, NeckModel, "a NeckModel (pinneck.load_model)"),
             ("tissue", tissue, TissueSet, "a TissueSet (pinneck.load_tissue)"),
-            ("motion", motion, TorsoMotion, "a TorsoMotion (pinneck.excitation)"),
+            ("motion", motion, TorsoMotion, "a TorsoMotion (pinneck.physics.excitation)"),
             ("options", options, (IntegrationOptions, type(None)),
              "an IntegrationOptions or None")):
         if not isinstance(value, kind):

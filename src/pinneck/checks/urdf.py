@@ -166,7 +166,7 @@ def _check_inertial(path: Path, inertial: object) -> None:
         return
     mass = float(mass_el.get("value"))
     lo, hi = limits.MIN_BODY_MASS_KG, limits.MAX_BODY_MASS_KG
-    if mass <= 0.0:  # not a body: pinneck.model_check says why
+    if mass <= 0.0:  # not a body: pinneck.occupant.model_check says why
         return
     if not lo <= mass <= hi:
         raise ModelError(path, owner, f"<mass value>: found {mass!r} kg; allowed: {lo:g} to "
@@ -179,7 +179,7 @@ def _check_inertial(path: Path, inertial: object) -> None:
                        [get["ixy"], get["iyy"], get["iyz"]],
                        [get["ixz"], get["iyz"], get["izz"]]])
     moments = np.linalg.eigvalsh(matrix)
-    if moments[0] <= 0.0:  # not positive definite: pinneck.model_check says so
+    if moments[0] <= 0.0:  # not positive definite: pinneck.occupant.model_check says so
         return
     rmin, rmax = limits.MIN_GYRATION_RADIUS_M, limits.MAX_GYRATION_RADIUS_M
     low, high = mass * rmin**2, mass * rmax**2

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- pinneck head_neck: written by `python -m pinneck.seed_tables` from the seed's
+<!-- pinneck head_neck: written by `python -m pinneck.occupant.seed_tables` from the seed's
      Tables 11.1.1-11.1.4 (and section 11.2.2 for the jaw). Frame: X forward, Y left,
      Z up. Each 6-DOF connection is a chain x, y, z, rz, ry, rx of 1-DOF joints through
      massless links; pinneck loads each chain as one Pinocchio composite joint.

@@ -1,0 +1,211 @@
+"""The dynamic parameters of the NBDL fit and the tissue set they define.
+
+:data:`DYNAMIC` lists the shared parameters (bounds, start, unit); :func:`tissue_dict` and
+:func:`build_tissue` turn a point of them into a complete tissue set (Panjabi fits per level,
+literature translations, muscles); :func:`to_unit` and :func:`from_unit` map a parameter to
+the search box. See :mod:`pinneck.apps.calibration` for what each parameter means.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from pinneck.analysis.panjabi import panjabi_fits, stiffen
+from pinneck.analysis.validation import PANJABI_LEVEL_JOINTS
+from pinneck.physics.tissue import TissueSet, Unloading, tissue_from_dict
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One dynamic (NBDL) parameter: name, bounds, start, whether searched in log, unit."""
+
+    name: str
+    lower: float
+    upper: float
+    start: float
+    log: bool
+    unit: str
+    what: str
+
+
+#: The dynamic parameters fitted to NBDL. Start values: the best point of the previous seeded
+#: run of a chain (docs/validation.md, "Calibration"), to 4 digits. Passive chain (runs 1-5,
+#: seven parameters) ended at cost 0.810 with 10 of 12 ratings; with the muscles (runs 6-12,
+#: ten parameters, --acceptance) at 11 of 12. Run 14 starts from run 12's best with shear_k1
+#: at 0.2 of the literature set's assumed 2e8 N/m² (a one-at-a-time probe: 12 of 12 ratings,
+#: 1637's peak 1 deg above the range), 30 evaluations, seed 0. Runs 17 and 18 (issue 15:
+#: every validation case at once, ``--cases``) start from run 14's best with muscle_max at
+#: 20 N·m instead of 28.35 (a one-at-a-time probe: the NBDL 8 g peaks move from 44-58 to
+#: 63-72 deg, docs/validation.md "Why the 8 g head turned too little"); run 18 adds
+#: upper_ext, started at 0.8 (a probe: Nightingale's OC-C2 extension inside at 4 of 7 moments
+#: with Panjabi's C0-C1 and C1-C2 within 20 %). Run 19 starts at the same point with run 18's
+#: upper_ext (0.7823), with the Kang side ax read as the lateral head acceleration. Run 20
+#: (the reflex activation, the lateral parameters) starts at run 19's best with muscle_tone
+#: 0.5, muscle_aref 100 m/s², muscle_max 26 N·m, ry_stiffen 3, upper_c0 10 N·m·s/rad,
+#: rx_stiffen 3 and shear_y_k1 8e6 N/m² (probes over the whole catalogue, docs/validation.md
+#: "Calibration over the catalogue": Kang side kinematics 0.86 and base loads 0.67 against
+#: 0.68 and 0.52 with the assumed 2e8 N/m²; Nightingale 37 of 42 moments against 31 at
+#: ry_stiffen 8.46; the 8 g head's oscillation after 130 ms damped by upper_c0).
+DYNAMIC: tuple[Parameter, ...] = (
+    Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
+    Parameter("ry_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad", "ry damping inside the range"),
+    Parameter("ry_c1", 1.0, 5000.0, 1362.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
+    Parameter("ry_stiffen", 0.5, 30.0, 3.0, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
+    Parameter("t1_scale", 0.2, 10.0, 7.846, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
+    Parameter("upper_k0", 0.05, 40.0, 1.329, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 10.0, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("muscle_kp", 10.0, 5000.0, 118.5, True, "N·m/rad", "muscles: head-in-space gain"),
+    Parameter("muscle_kd", 0.5, 100.0, 12.81, True, "N·m·s/rad", "muscles: head rate gain"),
+    Parameter("muscle_max", 5.0, 100.0, 26.0, True, "N·m",
+              "muscles: strength at full activation"),
+    Parameter("shear_k1", 1.0e6, 1.0e9, 5.896e7, True, "N/m²",
+              "x (antero-posterior) shear stiffening beyond ±1 mm, every joint"),
+    Parameter("upper_ext", 0.75, 1.0, 0.7791, False, "-",
+              "C0-C1 and C1-C2 extension stop (xmin) x this: Panjabi's upper-cervical "
+              "extension is 1.7 x Nightingale's OC-C2 at -1 N·m"),
+    Parameter("muscle_tone", 0.05, 1.0, 0.5, True, "-",
+              "muscles: activation before the reflex (pinneck.physics.activation)"),
+    Parameter("muscle_aref", 5.0, 500.0, 100.0, True, "m/s²",
+              "muscles: pulse acceleration exciting the reflex to tanh(1) of its range"),
+    Parameter("rx_stiffen", 0.5, 30.0, 3.0, True, "-",
+              "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
+    Parameter("shear_y_k1", 1.0e6, 1.0e9, 8.0e6, True, "N/m²",
+              "y (lateral) shear stiffening beyond ±1 mm, every joint"),
+)
+#: Reflex latency of the neck muscles after the sled's onset [s] (not fitted).
+REFLEX_DELAY_S = 0.07
+#: Excitation-activation time constant [s] (not fitted).
+ACTIVATION_TIME_S = 0.02
+ACTIVATION_SOURCE = ("delay 70 ms: neck-muscle EMG onset 60-80 ms after the sled's onset in "
+                     "volunteers (Siegmund et al. 2003, Spine 28(7):671-679); time constant "
+                     "20 ms, between the 10 ms activation and 40 ms deactivation times of "
+                     "Zajac 1989 (Crit Rev Biomed Eng 17:359-411); pinneck.physics.activation")
+#: The upper cervical joints (C0-C1, C1-C2: no disc), with their own k0 and c0 in ry.
+UPPER: tuple[str, ...] = ("c1_head", "c2_c1")
+
+_MOR = ("Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
+        "{what} of order {value}; stiffening beyond ±{stop} mm assumed (not measured)")
+#: Literature translation stiffnesses and their damping, not fitted, except x's k1: the
+#: assumed 2e8 N/m² here is replaced by the fitted ``shear_k1`` (:func:`tissue_dict`).
+TRANSLATIONS: Mapping[str, dict[str, Any]] = {
+    "x": dict(k0=6.0e4, k1=2.0e8, c0=200.0, c1=1.0e5, xmin=-0.001, xmax=0.001,
+              source=_MOR.format(what="antero-posterior shear stiffness", value="60 N/mm",
+                                 stop=1) + "; damping c0 ~0.5 of critical for a 0.25 kg "
+              "vertebra"),
+    "y": dict(k0=3.5e4, k1=2.0e8, c0=200.0, c1=1.0e5, xmin=-0.001, xmax=0.001,
+              source=_MOR.format(what="lateral shear stiffness", value="35 N/mm", stop=1)),
+    "z": dict(k0=1.3e6, k1=5.0e8, c0=500.0, c1=2.0e5, xmin=-0.0005, xmax=0.0005,
+              source=_MOR.format(what="axial compression stiffness", value="1.3 kN/mm",
+                                 stop=0.5) + "; damping ~0.5 of critical"),
+}
+
+
+def _jaw_entry() -> dict[str, Any]:
+    """The jaw hinge's tissue entry (head_neck_jaw model only).
+
+    No data constrains it, so it is not calibrated: it comes from the placeholder set, its one
+    source of truth.
+    """
+    from dataclasses import asdict
+
+    from pinneck.physics.tissue import load_tissue
+
+    return asdict(load_tissue("placeholder").params("head_jaw", "ry"))
+
+
+def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloading.ELASTIC,
+                name: str = "nbdl_calibrated", provenance: Mapping[str, Any] | None = None,
+                fit_note: str = "fit: NBDL") -> dict[str, Any]:
+    """The TOML-like dict of a full tissue set from the dynamic parameters ``x``."""
+    fits = panjabi_fits()
+    damp = {"c0": x["ry_c0"], "c1": x["ry_c1"]}
+    dsrc = f"c0, c1 {fit_note} (ry_c0, ry_c1)"
+    joints: dict[str, dict[str, Any]] = {}
+    for (joint, comp), (fit, src) in fits.items():
+        upper = joint in UPPER and comp == "ry"
+        k0 = x["upper_k0"] if upper else x["ry_k0"]
+        if upper:  # the extension stop moved in (upper_ext < 1: a stiffer extension)
+            fit = dict(fit, xmin=fit["xmin"] * x.get("upper_ext", 1.0))
+        if comp == "ry":
+            vals = stiffen(fit, x["ry_stiffen"], k0)
+            note = (f"; k1 x ry_stiffen = {x['ry_stiffen']:.4g} with the stops moved to keep "
+                    f"the ±1 N·m rotations ({fit_note})")
+        elif comp == "rx" and "rx_stiffen" in x:
+            vals = stiffen(fit, x["rx_stiffen"])
+            note = (f"; k1 x rx_stiffen = {x['rx_stiffen']:.4g} with the stops moved to keep "
+                    f"the ±1 N·m rotations ({fit_note}); c0, c1 as ry (assumed, lateral "
+                    "damping not measured)")
+        else:
+            vals = dict(fit)
+            note = "; c0, c1 as ry (assumed, lateral/axial damping not measured)"
+        own = {"c0": x["upper_c0"], "source": src + note + f"; k0, c0 {fit_note} (upper_k0, "
+               f"upper_c0: upper cervical spine); xmin of the Panjabi fit x upper_ext = "
+               f"{x.get('upper_ext', 1.0):.4g} ({fit_note}); c1 {fit_note} (ry_c1)"
+               } if upper else {}
+        joints.setdefault(joint, {})[comp] = {**vals, **damp, "source": src + note + "; " + dsrc,
+                                              **own}
+    c67 = fits[(PANJABI_LEVEL_JOINTS["C6C7"], "ry")][0]
+    t1 = stiffen(c67, x["ry_stiffen"] * x["t1_scale"], x["ry_k0"])
+    joints["torso_c7"] = {
+        "ry": {**t1, **damp, "source": "C7-T1 not measured by Panjabi 2001: C6C7 flexion-"
+               f"extension fit with k1 x {x['ry_stiffen'] * x['t1_scale']:.4g} "
+               f"(ry_stiffen x t1_scale, {fit_note}); {dsrc}"},
+        **{c: {**joints["c7_c6"][c], "source": "C7-T1 not measured: as C6C7 ("
+               + joints["c7_c6"][c]["source"] + ")"} for c in ("rx", "rz")}}
+    joints["head_jaw"] = {"ry": _jaw_entry()}
+    defaults = {c: dict(v) for c, v in TRANSLATIONS.items()}
+    defaults["x"]["k1"] = x["shear_k1"]
+    if "shear_y_k1" in x:
+        defaults["y"]["k1"] = x["shear_y_k1"]
+        defaults["y"]["source"] = (
+            "Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
+            "lateral shear stiffness of order 35 N/mm (k0); k1, the stiffening beyond ±1 mm "
+            f"(not measured), {fit_note} (shear_y_k1)")
+    defaults["x"]["source"] = (
+        "Moroney et al. 1988, J Biomech 21(9):769-779, lower cervical motion segments: "
+        "antero-posterior shear stiffness of order 60 N/mm (k0); k1, the stiffening beyond "
+        f"±1 mm (not measured), {fit_note} (shear_k1); damping c0 ~0.5 of critical for a "
+        "0.25 kg vertebra")
+    head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
+    muscles = {"kp": x["muscle_kp"], "kd": x["muscle_kd"], "max_moment": x["muscle_max"],
+               "axes": ["y"], "source": f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, "
+               "muscle_max); flexion-extension only (the NBDL tests load no other axis)"}
+    if "muscle_tone" in x:
+        muscles["activation"] = {
+            "tone": x["muscle_tone"], "reference_acceleration": x["muscle_aref"],
+            "delay": REFLEX_DELAY_S, "time_constant": ACTIVATION_TIME_S,
+            "source": f"tone, reference_acceleration {fit_note} (muscle_tone, muscle_aref); "
+                      + ACTIVATION_SOURCE}
+    data: dict[str, Any] = {"tissue": head, "muscles": muscles, "defaults": defaults,
+                            "joints": joints}
+    if provenance:
+        data["provenance"] = dict(provenance)
+    return data
+
+
+def build_tissue(x: Mapping[str, float], **kw: Any) -> TissueSet:
+    """A :class:`TissueSet` from the dynamic parameters (see :func:`tissue_dict`)."""
+    return tissue_from_dict(tissue_dict(x, **kw), source="<calibration>")
+
+
+def start_point() -> dict[str, float]:
+    """The dynamic parameters' start values."""
+    return {p.name: p.start for p in DYNAMIC}
+
+
+def to_unit(p: Parameter, value: float) -> float:
+    """Map a parameter value to [0, 1] (log-scaled when ``p.log``)."""
+    if p.log:
+        return (math.log(value) - math.log(p.lower)) / (math.log(p.upper) - math.log(p.lower))
+    return (value - p.lower) / (p.upper - p.lower)
+
+
+def from_unit(p: Parameter, u: float) -> float:
+    """Inverse of :func:`to_unit`, clipped to the bounds."""
+    u = min(max(u, 0.0), 1.0)
+    if p.log:
+        return math.exp(math.log(p.lower) + u * (math.log(p.upper) - math.log(p.lower)))
+    return p.lower + u * (p.upper - p.lower)
