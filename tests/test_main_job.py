@@ -79,6 +79,10 @@ def test_plots_are_titled_by_the_scenario(main_job) -> None:
     assert fig is not None and fig.get_suptitle() == "nbdl_15g_frontal: head linear acceleration"
     labels = [line.get_label() for line in fig.axes[0].get_lines()]
     assert "NBDL subject-1635 x" in labels  # the volunteer overlaid
+    from pinneck.apps.viz.poses import pose_sequence
+
+    poses = pose_sequence(run, load_subject(run))
+    assert poses is not None and poses.get_suptitle().startswith("nbdl_15g_frontal: pose sequence")
 
 
 def test_replay_is_an_offline_page(main_job) -> None:

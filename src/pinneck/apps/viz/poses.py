@@ -139,5 +139,5 @@ def pose_sequence(run: Run, subject: Subject | None, view: str = "auto") -> Figu
     if ref is not None:
         label = subject.label  # type: ignore[union-attr]
         what += f"; dashed: {label} head rotation"
-    fig.suptitle(f"{run.label}: pose sequence ({what})", fontsize=10)
+    fig.suptitle(f"{run.title}: pose sequence ({what})", fontsize=10)
     return fig
