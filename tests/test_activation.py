@@ -109,11 +109,11 @@ def test_the_run_scales_the_muscle_moment_by_the_activation() -> None:
     np.testing.assert_allclose(system(t, y)[n:], ref, rtol=0, atol=1e-10 * np.abs(ref).max())
 
 
-def test_the_core_refuses_the_activation() -> None:
-    """The compiled core does not know the activation: it names it (then falls back)."""
+def test_the_core_takes_the_activation() -> None:
+    """The compiled core has the activation (its twin tests: tests/test_core.py)."""
     neck = pinneck.load_model("head_neck", lock="plane")
     system = NeckSystem(neck, _tissue(PARAMS), _pulse(100.0))
-    assert "activation" in core.unsupported(system)
+    assert core.unsupported(system) == ""
 
 
 @pytest.mark.parametrize(("table", "key", "allowed"), [

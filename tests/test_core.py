@@ -8,9 +8,10 @@ scipy's BDF (the baseline loop) must take scipy's steps given the same right-han
 the core's loop (CVODE's algorithm) SUNDIALS CVODE's; a whole run must agree with scipy's
 BDF on the Python twin within the tolerances, and the default scenario stay within issue
 14's budget (RHS count, head rotation error). The loop on closed-form problems:
-tests/test_integrator.py. The dispatch must fall back
-to Python, with a notice, for a feature the core does not have. Where the extension is not
-built these tests are skipped, unless PINNECK_REQUIRE_CORE=1 (as in .ci/run).
+tests/test_integrator.py. The dispatch must fall back to Python, with a notice, for a
+feature the core does not have; the muscles' reflex activation (pinneck.physics.activation, on in
+the default set) is compiled. Where the extension is not built these tests are skipped,
+unless PINNECK_REQUIRE_CORE=1 (as in .ci/run).
 """
 
 from __future__ import annotations
@@ -47,20 +48,22 @@ def test_core_is_built_where_required() -> None:
         assert core.available(), core.why_unavailable()
 
 
-def _compiled_tissue(tissue: pinneck.TissueSet) -> pinneck.TissueSet:
-    """The set without the muscles' reflex activation (pinneck.physics.activation), which the core
-    does not have (it falls back, test_activation_falls_back_to_python): its muscles, the
-    default set's otherwise, are compared."""
+def _without_activation(tissue: pinneck.TissueSet) -> pinneck.TissueSet:
+    """The set without the muscles' reflex activation (pinneck.physics.activation): a(t) = 1."""
     if tissue.muscles is None:
         return tissue
     return replace(tissue, muscles=replace(tissue.muscles, activation=None))
 
 
 def _systems() -> list[tuple[str, NeckSystem]]:
-    nbdl = load_scenario("examples/nbdl_15g_frontal.toml")  # muscles, table-driven torso
-    nbdl = replace(nbdl, tissue=_compiled_tissue(nbdl.tissue))
+    # the default set: muscles with their reflex activation (pinneck.physics.activation), a
+    # table-driven torso; and the same muscles always fully active (a = 1)
+    nbdl = load_scenario("examples/nbdl_15g_frontal.toml")
+    assert nbdl.tissue.muscles is not None and nbdl.tissue.muscles.activation is not None
     placeholder = pinneck.load_tissue("placeholder")
     out = [("nbdl", NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion, gravity=True)),
+           ("nbdl-no-activation", NeckSystem(nbdl.model, _without_activation(nbdl.tissue),
+                                             nbdl.motion, gravity=True)),
            ("jaw-sled", NeckSystem(pinneck.load_model("head_neck_jaw"), placeholder, SLED)),
            ("plane-turn", NeckSystem(pinneck.load_model("head_neck", lock="plane"),
                                      nbdl.tissue, TURN, gravity=False))]
@@ -106,8 +109,8 @@ def _cond_mass(system: NeckSystem, t: float, y: np.ndarray) -> float:
 @pytest.mark.parametrize("name, system", SYSTEMS, ids=[s[0] for s in SYSTEMS])
 def test_rhs_and_jacobian_equal_the_python_twin(name: str, system: NeckSystem,
                                                 rng: np.random.Generator) -> None:
-    compiled = core.build(system)
-    for t in (0.0, 0.011, 0.0437, 0.2):
+    compiled = core.build(system, t_end=0.3)
+    for t in (0.0, 0.011, 0.0437, 0.1, 0.2):
         for y in _states(system, rng):
             f_py, f_c = system(t, y), compiled.rhs(t, y)
             # 1e-12 (issue 14) of the largest entry, or of g = 9.81 m/s² at rest, where the
@@ -135,7 +138,7 @@ def test_torso_motion_equals_python(rng: np.random.Generator) -> None:
 @needs_core
 def test_newton_solve_equals_a_dense_solve(rng: np.random.Generator) -> None:
     """(I - cJ) x = b solved in the second-order form M - c Dv - c² Dq (size n)."""
-    for _, system in SYSTEMS[:3]:
+    for _, system in SYSTEMS[:4]:
         compiled = core.build(system)
         y = _states(system, rng)[1]
         jac = system.jacobian(0.03, y)
@@ -179,9 +182,11 @@ def test_bdf_loop_takes_scipys_steps(rtol: float) -> None:
 def test_core_run_agrees_with_python_bdf(model: str, lock: str) -> None:
     """Whole runs (channels included): CORE against scipy's BDF on the Python twin, both at
     rtol 1e-6, agree within the tolerance (3e-5 of each channel's peak, as CVODE and BDF in
-    tests/test_cvode.py)."""
+    tests/test_cvode.py). The default set, its muscles' reflex activation included (it
+    rises from 70 ms on: the last 30 ms of the run)."""
     neck = pinneck.load_model(model, lock=lock)
-    tissue = _compiled_tissue(pinneck.load_tissue("nbdl_calibrated"))
+    tissue = pinneck.load_tissue("nbdl_calibrated")
+    assert tissue.muscles is not None and tissue.muscles.activation is not None
     runs = {m: pinneck.simulate(neck, tissue, SLED, options=IntegrationOptions(
         t_end=0.1, rtol=1e-6, atol=1e-8, method=m, dt_out=0.002)) for m in ("CORE", "BDF")}
     a, b = runs["CORE"], runs["BDF"]
@@ -290,12 +295,45 @@ def test_start_posture_is_compiled() -> None:
             assert system.q0 is not None and core.unsupported(system) == "", name
 
 
-def test_activation_falls_back_to_python() -> None:
-    """The default set's reflex activation (pinneck.physics.activation) is not compiled."""
+def test_activation_is_compiled() -> None:
+    """The default set's reflex activation (pinneck.physics.activation) runs in the core."""
     nbdl = load_scenario("examples/nbdl_15g_frontal.toml")
     system = NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion)
     assert system.activation is not None
-    assert "activation" in core.unsupported(system)
+    assert core.unsupported(system) == ""
+
+
+@needs_core
+def test_activation_equals_the_python_twin(rng: np.random.Generator) -> None:
+    """The core's a(t) is the twin's (the same table, interpolated as np.interp): equal to
+    1e-15 from before the start to the table's end, held past it; it leaves the tone (the
+    test can fail); and the muscles' generalized forces are a(t) times the fully active
+    ones, as NeckSystem.muscle_forces, to 1e-12."""
+    nbdl = load_scenario("examples/nbdl_15g_frontal.toml")
+    system = NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion, gravity=True)
+    full = NeckSystem(nbdl.model, _without_activation(nbdl.tissue), nbdl.motion, gravity=True)
+    act = system.activation
+    assert act is not None
+    compiled, compiled_full = core.build(system, t_end=0.3), core.build(full)
+    end = float(act._t[-1])
+    assert end >= 0.3
+    ts = np.concatenate([[-0.01, 0.0, 0.07, 0.3, end], rng.uniform(0.0, end, 400),
+                         act._t[::37]])
+    got = np.array([compiled.activation(float(t)) for t in ts])
+    ref = np.array([act(float(t)) for t in ts])
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-15)
+    assert ref.max() > act.params.tone + 0.2
+    assert compiled.activation(end + 1.0) == act._a[-1]
+    assert compiled_full.activation(0.2) == 1.0
+    n = system.n
+    for t in (0.05, 0.15, 0.2):
+        y = np.concatenate([rng.normal(0, 0.02, n), rng.normal(0, 0.5, n)])
+        ref_f = system.muscle_forces(t, y[:n], y[n:])
+        got_f = compiled.muscle_forces(t, y)
+        scale = np.max(np.abs(ref_f))
+        assert np.max(np.abs(got_f - ref_f)) <= 1e-12 * scale, t
+        np.testing.assert_allclose(got_f, act(t) * compiled_full.muscle_forces(t, y),
+                                   rtol=0, atol=1e-12 * scale)
 
 
 @pytest.mark.parametrize("change, needle", [
@@ -318,7 +356,7 @@ class _FakeUnloading:
 
 
 @needs_core
-@pytest.mark.parametrize("name, system", SYSTEMS[:3], ids=[s[0] for s in SYSTEMS[:3]])
+@pytest.mark.parametrize("name, system", SYSTEMS[:4], ids=[s[0] for s in SYSTEMS[:4]])
 def test_channels_equal_compute_channels(name: str, system: NeckSystem,
                                          rng: np.random.Generator) -> None:
     """The compiled channels are compute_channels' (same names, order and values to 1e-10 of

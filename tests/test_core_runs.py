@@ -49,18 +49,15 @@ def test_stemper_case_runs_compiled_as_python_bdf() -> None:
 @needs_core
 def test_default_scenario_within_issue_14s_budget() -> None:
     """Issue 14's acceptance on the default scenario (examples/nbdl_15g_frontal.toml, rtol
-    1e-4, atol 1e-6), counted rather than timed: CORE (CVODE's algorithm in C++) needs no
-    more than 10 % more right-hand sides than SUNDIALS CVODE itself on the Python twin (run
-    here when scikit-sundae is installed; else its count measured in docs/benchmarks.md,
-    3 883), fewer than scipy's BDF loop (the core's loop before), and its head rotation is
-    within 1e-4 rad of a tight reference (CORE at rtol 1e-10: within 1.5e-9 rad of scipy's
-    BDF at rtol 1e-9 on the Python twin, benchmarks/bench_core.py). The default set's
-    muscles without their reflex activation (pinneck.physics.activation), which the core does not
-    have yet (it falls back: tests/test_core.py)."""
+    1e-4, atol 1e-6; the default set, its muscles' reflex activation included), counted
+    rather than timed: CORE (CVODE's algorithm in C++) needs no more than 10 % more
+    right-hand sides than SUNDIALS CVODE itself on the Python twin (run here when
+    scikit-sundae is installed; else its count measured on this scenario, 3 480), fewer than
+    scipy's BDF loop (the core's loop before), and its head rotation is within 1e-4 rad of a
+    tight reference (CORE at rtol 1e-10: within 2.9e-9 rad of scipy's BDF at rtol 1e-9 on
+    the Python twin, benchmarks/bench_core.py)."""
     sc = load_scenario("examples/nbdl_15g_frontal.toml")
-    assert sc.tissue.muscles is not None
-    sc = replace(sc, tissue=replace(sc.tissue, muscles=replace(sc.tissue.muscles,
-                                                               activation=None)))
+    assert sc.tissue.muscles is not None and sc.tissue.muscles.activation is not None
 
     def run(method: str, rtol: float, atol: float) -> pinneck.Result:
         opts = replace(sc.options, method=method, rtol=rtol, atol=atol)
@@ -71,7 +68,7 @@ def test_default_scenario_within_issue_14s_budget() -> None:
     info = res.meta["integration"]
     assert info["engine"] == "compiled"
     cvode_nfev = (run("CVODE", 1e-4, 1e-6).meta["integration"]["nfev"] if cvode.available()
-                  else 3883)
+                  else 3480)
     assert info["nfev"] <= 1.1 * cvode_nfev, (info["nfev"], cvode_nfev)
     system = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity)
     opts = replace(sc.options, rtol=1e-4, atol=1e-6)

@@ -151,8 +151,14 @@ NB_MODULE(_core, m) {
               const Vec& gravity, const Mat& stop,
               const Vec& band, int unloading, bool muscles, double kp, double kd,
               double max_moment, const IVec& muscle_axes, const Mat& r0t, int head_joint,
-              const IVec& off, const Vec& limits, const Vec& q0,
-              const pinneck::Motion& motion) {
+              const IVec& off, const Vec& limits, const Vec& q0, const Vec& act_t,
+              const Vec& act_a, double tone, const pinneck::Motion& motion) {
+             if (act_t.size() != act_a.size() || act_t.size() == 1)
+               throw std::invalid_argument(
+                   "the activation table needs as many times as values, none or at least 2");
+             for (Eigen::Index k = 1; k < act_t.size(); ++k)
+               if (!(act_t[k] > act_t[k - 1]))
+                 throw std::invalid_argument("the activation table's times must increase");
              pinneck::Spec s;
              s.tree = tree;
              s.chain = chain;
@@ -170,6 +176,9 @@ NB_MODULE(_core, m) {
              s.off = off;
              s.limits = limits;
              s.q0 = q0;
+             s.act_t = act_t;
+             s.act_a = act_a;
+             s.tone = tone;
              new (self) pinneck::NeckCore(s, motion);
            })
       .def_prop_ro("n", &pinneck::NeckCore::n)
@@ -206,6 +215,7 @@ NB_MODULE(_core, m) {
         c.solve(b, x);
         return x;
       })
+      .def("activation", &pinneck::NeckCore::activation, "t"_a)
       .def("event", &pinneck::NeckCore::event)
       .def("channels", &pinneck::NeckCore::channels, "t"_a, "y"_a, "frame_joints"_a,
            "frame_placements"_a, "rel_a"_a, "rel_b"_a, "load_joints"_a,

@@ -29,6 +29,8 @@ struct NeckCore::Impl {
   double torso_t = std::numeric_limits<double>::quiet_NaN();
   double ts[19] = {0};
   bool rotating = false;
+  double act = 1.0;  // the muscles' activation at torso_t
+  Eigen::Index act_hint = 0;
   // Newton data
   Mat M, Dq, Dv;
   Eigen::PartialPivLU<Mat> lu;
@@ -38,8 +40,10 @@ struct NeckCore::Impl {
   static pin::JointModel component(int type);
   static void build(const Tree& tr, pin::Model& out);
   Impl(const Spec& s, const Motion& m);
-  // NeckSystem.__call__'s torso cache and HybridDynamics._torso_loaded.
+  // NeckSystem.__call__'s torso cache and HybridDynamics._torso_loaded (and a(t)).
   void load_torso(double t);
+  // Activation.__call__: the table interpolated as np.interp (clamped past its end).
+  double activation(double t);
   // StopLawEvaluator (stop law + preload) at y = [x; x'] into out (n,).
   void stop(const Vec& y, Vec& out) const;
   // stop_force_derivatives (diagonal): dF/dx, dF/dx'.

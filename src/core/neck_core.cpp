@@ -98,11 +98,32 @@ NeckCore::Impl::Impl(const Spec& s, const Motion& m) : spec(s), motion(m) {
   an = Vec::Zero(n);
 }
 
-// NeckSystem.__call__'s torso cache and HybridDynamics._torso_loaded.
+// Activation.__call__: the tone for t <= 0, else np.interp(t, act_t, act_a) (numpy's
+// formula: slope (a[j+1] - a[j]) / (t[j+1] - t[j]) times (t - t[j]) plus a[j], for
+// t[j] <= t < t[j+1]; the last value from the table's end on).
+double NeckCore::Impl::activation(double t) {
+  const Vec& x = spec.act_t;
+  const Vec& f = spec.act_a;
+  const Eigen::Index m = x.size();
+  if (m == 0) return 1.0;
+  if (t <= 0.0) return spec.tone;
+  if (t >= x[m - 1]) return f[m - 1];
+  if (t < x[0]) return f[0];
+  Eigen::Index j = std::min(std::max(act_hint, Eigen::Index{0}), m - 2);
+  if (!(x[j] <= t && t < x[j + 1])) {
+    j = static_cast<Eigen::Index>(std::upper_bound(x.data(), x.data() + m, t) - x.data()) - 1;
+    act_hint = j;
+  }
+  const double slope = (f[j + 1] - f[j]) / (x[j + 1] - x[j]);
+  return slope * (t - x[j]) + f[j];
+}
+
+// NeckSystem.__call__'s torso cache and HybridDynamics._torso_loaded (and a(t)).
 void NeckCore::Impl::load_torso(double t) {
   if (t == torso_t) return;
   motion.state(t, ts);
   torso_t = t;
+  act = activation(t);
   for (int k = 0; k < 7; ++k) q[k] = ts[k];
   for (int k = 0; k < 6; ++k) v[k] = ts[7 + k];
   rotating = !(ts[10] == 0.0 && ts[11] == 0.0 && ts[12] == 0.0);
@@ -155,7 +176,8 @@ void NeckCore::Impl::stop(const Vec& y, Vec& out) const {
   }
 }
 
-// MuscleForces._state and _drive: adds J_w^T M to tau; with gram, the derivative data.
+// MuscleForces._state and _drive: adds J_w^T M to tau; with gram, the derivative data;
+// everything scaled by the activation a(torso_t) (NeckSystem.jacobian).
 void NeckCore::Impl::muscles(const Vec& y, Vec& out, Mat* gram,
                              Eigen::Vector3d* moment) {
   q.tail(n) = y.head(n);
@@ -171,11 +193,11 @@ void NeckCore::Impl::muscles(const Vec& y, Vec& out, Mat* gram,
     const double u = spec.kp * e[i] + spec.kd * jac.row(i).dot(v);
     const double th = std::tanh(u / spec.max_moment);
     const double m = -spec.max_moment * th;
-    if (moment) (*moment)[i] = m;
-    out += m * jac.row(i).tail(n).transpose();
+    if (moment) (*moment)[i] = act * m;
+    out += act * (m * jac.row(i).tail(n).transpose());
     if (gram) {
       const auto row = jac.row(i).tail(n);
-      gram->noalias() += (1.0 - th * th) * (row.transpose() * row);
+      gram->noalias() += (act * (1.0 - th * th)) * (row.transpose() * row);
     }
   }
 }
@@ -195,7 +217,7 @@ void NeckCore::Impl::muscle_couple(const pin::Model& m, pin::Data& d, int head,
     const double u = spec.kp * e[i] + spec.kd * w[i];
     moment[i] = -spec.max_moment * std::tanh(u / spec.max_moment);
   }
-  d.f[head].angular() -= r.transpose() * moment;
+  d.f[head].angular() -= act * (r.transpose() * moment);
 }
 
 // One ABA sweep; with base, joint 1's acceleration is the torso's (ts[13..19)).
@@ -277,6 +299,8 @@ void NeckCore::muscle_forces(double t, const Vec& y, Vec& tau) {
   tau = Vec::Zero(p_->n);
   if (p_->spec.muscles) p_->muscles(y, tau, nullptr);
 }
+
+double NeckCore::activation(double t) { return p_->activation(t); }
 
 double NeckCore::event(const Vec& y) const {
   const int n = p_->n;

@@ -83,6 +83,10 @@ struct Spec {
   IVec off;          // velocity columns that do not support the head
   Vec limits;        // (n,) divergence limit per coordinate [m or rad]
   Vec q0;            // (n,) the start posture, the stop law's neutral (pinneck.occupant.posture)
+  // The muscles' activation a(t) (pinneck.physics.activation.Activation): its table (times [s],
+  // values [-]) interpolated as np.interp, the tone for t <= 0; empty: a(t) = 1.
+  Vec act_t, act_a;
+  double tone = 1.0;
 };
 
 class NeckCore {
@@ -100,6 +104,8 @@ class NeckCore {
   // Tissue forces (stop law + preload) and muscle forces, shape (n,).
   void tissue_forces(const Vec& y, Vec& tau);
   void muscle_forces(double t, const Vec& y, Vec& tau);
+  // The muscles' activation a(t) [-] (Activation.__call__; 1 without one).
+  double activation(double t);
   // The Newton data at (t, y): M, Dq = d(tau - RNEA)/dq, Dv (each n x n).
   void newton_data(double t, const Vec& y);
   // The full Jacobian df/dy (2n x 2n), from newton_data.

@@ -48,11 +48,9 @@ _UNLOADING = {"zero": 0, "smooth_zero": 1, "elastic": 2}
 KNOWN_ATTRIBUTES = frozenset({
     "neck", "tissue", "motion", "dynamics", "params", "unloading", "n", "preload", "muscles",
     "nfev", "_limits", "_names", "_torso_values", "_t_torso", "_motion_of_cache", "_stop",
-    "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift"})
+    "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift", "activation"})
 #: Attributes of a NeckSystem that switch a feature the core does not have on when not None.
-OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.physics.contact) are not compiled",
-                 "activation": "muscle activation with a reflex delay (pinneck.physics.activation) "
-                               "is not compiled"}
+OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.physics.contact) are not compiled"}
 #: Fields of IntegrationOptions the core knows.
 KNOWN_OPTIONS = frozenset({"t_end", "rtol", "atol", "method", "dt_out", "max_step",
                            "translation_limit", "rotation_limit", "max_t_end", "max_samples",
@@ -105,6 +103,7 @@ def unsupported(system: NeckSystem, options: IntegrationOptions | None = None) -
     torso motion's profile types and the integration options.
     """
     from pinneck.occupant.posture import OffsetAngle
+    from pinneck.physics.activation import Activation
     from pinneck.physics.dynamics import HybridDynamics
     from pinneck.physics.excitation import AngleProfile, HalfSine, TorsoMotion, ZeroProfile
     from pinneck.physics.excitation.profiles import SplineProfile
@@ -133,6 +132,8 @@ def unsupported(system: NeckSystem, options: IntegrationOptions | None = None) -
             return f"joint type {name} ({model.names[j]}) is not compiled"
     if system.dynamics.chain_model.nv != model.nv:
         return "the chain equivalent has another velocity layout"
+    if system.activation is not None and type(system.activation) is not Activation:
+        return f"an activation of type {type(system.activation).__name__} is not compiled"
     if system.unloading.value not in _UNLOADING:
         return f"unloading {system.unloading.value!r} is not compiled"
     if system.unloading.value == "smooth_zero" and system.params.band is None:
@@ -205,14 +206,34 @@ def _tree(module: Any, model: Any, components: dict[int, tuple[str, ...]]) -> An
                    *np.asarray(model.inertias[j].inertia).ravel()] for j in joints]))
 
 
+def _activation_table(system: NeckSystem, t_end: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """The muscles' activation a(t) as the core takes it: times [s], values [-], tone [-].
+
+    The twin's own table, extended to cover ``t_end``
+    (:class:`pinneck.physics.activation.Activation` solves its ODE on a grid and interpolates it
+    with np.interp; the core interpolates the same table the same way), and the tone (a(t)
+    for t <= 0). Empty arrays when the system has no activation (a = 1).
+    """
+    act = system.activation
+    if act is None:
+        return np.zeros(0), np.zeros(0), 1.0
+    act(max(float(t_end), 0.0))  # extends the twin's table to t_end (and a chunk beyond)
+    return (np.array(act._t, dtype=float), np.array(act._a, dtype=float),
+            float(act.params.tone))
+
+
 def build(system: NeckSystem, *, translation_limit: float = 0.05,
-          rotation_limit: float = 1.4) -> Any:
+          rotation_limit: float = 1.4, t_end: float = 0.0) -> Any:
     """The compiled twin of a NeckSystem (``pinneck._core.Core``).
 
     Args:
         system: A system :func:`unsupported` accepts.
         translation_limit: Divergence limit of the translations [m].
         rotation_limit: Divergence limit of the angles [rad].
+        t_end: Time up to which the compiled muscle activation equals the twin's [s]: its
+            table (:func:`_activation_table`) covers it; past the table's end the core holds
+            the last value, where the twin would extend its table (no effect without an
+            activation).
 
     Raises:
         RuntimeError: The core is not available (see :func:`available`).
@@ -243,7 +264,7 @@ def build(system: NeckSystem, *, translation_limit: float = 0.05,
     q0 = np.zeros(n) if system.q0 is None else np.asarray(system.q0, dtype=float)
     return module.Core(tree, chain_tree, np.asarray(chain.gravity.linear, dtype=float), table, band,
                        _UNLOADING[system.unloading.value], *args, limits, q0,
-                       _motion(module, system.motion))
+                       *_activation_table(system, t_end), _motion(module, system.motion))
 
 
 def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
@@ -271,7 +292,7 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
         raise ValueError(f"loop must be one of {', '.join(LOOPS)}, got {loop!r}")
     module, _ = _load()
     core = build(system, translation_limit=options.translation_limit,
-                 rotation_limit=options.rotation_limit)
+                 rotation_limit=options.rotation_limit, t_end=float(options.t_end))
     max_step = options.max_step if math.isfinite(options.max_step) else math.inf
     y0 = np.asarray(y0, dtype=float)
     args = (0.0, y0, float(options.t_end), float(options.rtol))
@@ -332,7 +353,7 @@ def channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[str, np.n
     fj = np.array([model.frames[fid].parentJoint for _, fid in frames], dtype=np.int32)
     fp = np.vstack([model.frames[fid].placement.homogeneous for _, fid in frames])
     joints = np.array([c.joint_id for c in neck.connections], dtype=np.int32)
-    compiled = build(system)
+    compiled = build(system, t_end=float(np.max(t)))
     rows = compiled.channels(np.asarray(t, dtype=float), np.asarray(y, dtype=float), fj, fp,
                              index["torso:body"], index["head:body"], joints)
     out: dict[str, np.ndarray] = {}
