@@ -1,7 +1,8 @@
 """Issue 14's acceptance figures: the compiled core (method CORE) side by side with Python.
 
-Run: ``python benchmarks/bench_core.py [--quick] [--calibrate]``. Prints, each measured in
-this process side by side with today's Python path (times: best of interleaved repeats):
+Run: ``python benchmarks/bench_core.py [--quick] [--calibrate] [--integration]
+[--no-activation]``. Prints, each measured in this process side by side with today's
+Python path (times: best of interleaved repeats):
 
 1. the default scenario's integration at rtol 1e-4 (BDF, CVODE, CORE, and CORE with the
    compiled port of scipy's BDF loop it had before: ``core.solve(loop="scipy")``): wall time,
@@ -58,8 +59,11 @@ def _integrate(sc, method: str, rtol: float, atol: float):
         core.solve = solve
 
 
-def integration(repeat: int) -> list[tuple]:
+def integration(repeat: int, activation: bool = True) -> list[tuple]:
     sc = load_scenario(NBDL)
+    if not activation and sc.tissue.muscles is not None:  # the muscles always fully active
+        sc = replace(sc, tissue=replace(sc.tissue, muscles=replace(sc.tissue.muscles,
+                                                                   activation=None)))
     ref = _integrate(sc, "CORE", 1e-10, 1e-12)["head.rot.y"]
     check = _integrate(sc, "BDF", 1e-9, 1e-11)["head.rot.y"]
     methods = ["BDF", "CVODE", SCIPY_LOOP, "CORE"]
@@ -80,7 +84,8 @@ def integration(repeat: int) -> list[tuple]:
                      f"{best['BDF'] / best[m]:.1f}x", f"{best[SCIPY_LOOP] / best[m]:.2f}x"))
     print(f"load: {os.getloadavg()[0]:.1f}")
     print("1. Default scenario (examples/nbdl_15g_frontal.toml, 0.299 s simulated), rtol 1e-4,"
-          " atol 1e-6; target CORE <= 37 ms (>= 8x real time), error <= 1e-4 rad")
+          " atol 1e-6; target CORE <= 37 ms (>= 8x real time), error <= 1e-4 rad"
+          + ("" if activation else "; muscles without their reflex activation (a = 1)"))
     print(table(rows, ("method", "engine", "integration [ms]", "x real time", "RHS",
                        "Jacobians", "LU", "head rot err [rad]", "vs BDF",
                        "vs scipy loop")))
@@ -276,11 +281,11 @@ def precision(repeat: int) -> None:
 
 
 def main(quick: bool = False, calibrate: bool = False, only_integration: bool = False,
-         work_precision: bool = False) -> None:
+         work_precision: bool = False, activation: bool = True) -> None:
     if not core.available():
         sys.exit(f"the compiled core is not available: {core.why_unavailable()}")
     print(f"load: {os.getloadavg()[0]:.1f} (2 cores; other jobs share the machine)\n")
-    integration(3 if quick else 5)
+    integration(3 if quick else 5, activation)
     if work_precision:
         precision(3 if quick else 5)
     if only_integration:
@@ -299,5 +304,7 @@ if __name__ == "__main__":
     ap.add_argument("--calibrate", action="store_true", help="also time the default fit")
     ap.add_argument("--integration", action="store_true", help="only figure 1 (and 6)")
     ap.add_argument("--precision", action="store_true", help="also figure 6")
+    ap.add_argument("--no-activation", action="store_true",
+                    help="figure 1 with the muscles always fully active (no reflex activation)")
     a = ap.parse_args()
-    main(a.quick, a.calibrate, a.integration, a.precision)
+    main(a.quick, a.calibrate, a.integration, a.precision, not a.no_activation)

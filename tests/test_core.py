@@ -325,6 +325,8 @@ def test_activation_equals_the_python_twin(rng: np.random.Generator) -> None:
     assert ref.max() > act.params.tone + 0.2
     assert compiled.activation(end + 1.0) == act._a[-1]
     assert compiled_full.activation(0.2) == 1.0
+    fresh = NeckSystem(nbdl.model, nbdl.tissue, nbdl.motion, gravity=True)
+    assert core.build(fresh, t_end=0.0).activation(0.01) == act.params.tone  # a 50 ms table
     n = system.n
     for t in (0.05, 0.15, 0.2):
         y = np.concatenate([rng.normal(0, 0.02, n), rng.normal(0, 0.5, n)])

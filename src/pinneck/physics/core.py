@@ -214,16 +214,18 @@ def _activation_table(system: NeckSystem, t_end: float) -> tuple[np.ndarray, np.
     with np.interp; the core interpolates the same table the same way), and the tone (a(t)
     for t <= 0). Empty arrays when the system has no activation (a = 1).
     """
+    from pinneck.activation import GRID_STEP_S
+
     act = system.activation
     if act is None:
         return np.zeros(0), np.zeros(0), 1.0
-    act(max(float(t_end), 0.0))  # extends the twin's table to t_end (and a chunk beyond)
+    act(max(float(t_end), GRID_STEP_S))  # extends the twin's table past t_end
     return (np.array(act._t, dtype=float), np.array(act._a, dtype=float),
             float(act.params.tone))
 
 
 def build(system: NeckSystem, *, translation_limit: float = 0.05,
-          rotation_limit: float = 1.4, t_end: float = 0.0) -> Any:
+          rotation_limit: float = 1.4, t_end: float = 0.5) -> Any:
     """The compiled twin of a NeckSystem (``pinneck._core.Core``).
 
     Args:
@@ -231,9 +233,10 @@ def build(system: NeckSystem, *, translation_limit: float = 0.05,
         translation_limit: Divergence limit of the translations [m].
         rotation_limit: Divergence limit of the angles [rad].
         t_end: Time up to which the compiled muscle activation equals the twin's [s]: its
-            table (:func:`_activation_table`) covers it; past the table's end the core holds
-            the last value, where the twin would extend its table (no effect without an
-            activation).
+            table (:func:`_activation_table`) covers it (and 50 ms more at least); past the
+            table's end the core holds the last value (np.interp's), where the twin would
+            extend its table. :func:`solve` passes the run's end, :func:`channels` the last
+            output time. No effect without an activation.
 
     Raises:
         RuntimeError: The core is not available (see :func:`available`).
