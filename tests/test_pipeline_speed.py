@@ -22,12 +22,10 @@ from pinneck.physics import core
 ROOT = Path(__file__).resolve().parents[1]
 needs_core = pytest.mark.skipif(not core.available(), reason="compiled core not built")
 
-#: A cheap scenario with the high-rate output (plane lock, 40 ms, loose tolerances); no
-#: muscles: the compiled core does not have the default set's reflex activation.
+#: A cheap scenario with the high-rate output (plane lock, 40 ms, loose tolerances).
 TINY = {
     "name": "tiny",
     "model": {"urdf": "head_neck", "lock": "plane"},
-    "tissue": {"muscles": False},
     "excitation": {"driven_point": "t1",
                    "x": {"kind": "half_sine", "peak_g": -10.0, "duration": 0.05}},
     "integration": {"t_end": 0.04, "rtol": 1e-3, "atol": 1e-5, "method": "CORE",
