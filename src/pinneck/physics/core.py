@@ -214,7 +214,7 @@ def _activation_table(system: NeckSystem, t_end: float) -> tuple[np.ndarray, np.
     with np.interp; the core interpolates the same table the same way), and the tone (a(t)
     for t <= 0). Empty arrays when the system has no activation (a = 1).
     """
-    from pinneck.activation import GRID_STEP_S
+    from pinneck.physics.activation import GRID_STEP_S
 
     act = system.activation
     if act is None:
