@@ -10,12 +10,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import pinneck
-from pinneck.exceptions import InputError
 from pinneck.physics import core
 from pinneck.physics.activation import Activation, ActivationParams, activation_from_dict
 from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
 from pinneck.physics.muscles import MuscleParams
 from pinneck.physics.simulate import NeckSystem
+from references import assert_error_names
 
 PARAMS = ActivationParams(tone=0.3, reference_acceleration=100.0, delay=0.07,
                           time_constant=0.02)
@@ -127,11 +127,8 @@ def test_the_core_takes_the_activation() -> None:
      "keys tone, reference_acceleration, delay, time_constant, source"),
 ])
 def test_bad_activation_tables_name_the_key(table: dict, key: str, allowed: str) -> None:
-    with pytest.raises(InputError) as err:
-        activation_from_dict(table, "my_tissue.toml")
-    assert err.value.key == key
-    assert allowed in str(err.value)
-    assert "my_tissue.toml" in str(err.value)
+    assert_error_names(lambda: activation_from_dict(table, "my_tissue.toml"), key=key,
+                       allowed=allowed, file="my_tissue.toml")
 
 
 def test_tissue_file_round_trip_keeps_the_activation(tmp_path) -> None:

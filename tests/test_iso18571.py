@@ -18,6 +18,7 @@ import pytest
 from pinneck.analysis.validation import load_nbdl, rate
 from pinneck.analysis.validation.iso18571 import Rating
 from pinneck.exceptions import InputError
+from references import dtw_path_cell_by_cell
 
 DT = 1e-4
 N = 1000  # 0.1 s at 10 kHz: the phase window is 0.2 N = 200 samples exactly
@@ -66,34 +67,9 @@ def magnitude_by_definition(ref, cand) -> float:
     score = (0.5 - error) / 0.5, 0 above 0.5.
     """
     n = len(ref)
-    band = min(n, max(1, math.ceil(0.1 * n)))
-    inf = float("inf")
-    table = [[inf] * n for _ in range(n)]
-    for i in range(n):
-        for j in range(n):
-            if abs(i - j) >= band:
-                continue
-            cost = (float(cand[i]) - float(ref[j])) ** 2
-            if i == 0 and j == 0:
-                table[i][j] = cost
-                continue
-            before = [
-                table[i - 1][j] if i else inf,
-                table[i][j - 1] if j else inf,
-                table[i - 1][j - 1] if i and j else inf,
-            ]
-            table[i][j] = cost + min(before)
-    i = j = n - 1
-    error = abs(float(cand[i]) - float(ref[j]))
-    size = abs(float(ref[j]))
-    while i or j:
-        before = [
-            table[i - 1][j] if i else inf,
-            table[i][j - 1] if j else inf,
-            table[i - 1][j - 1] if i and j else inf,
-        ]
-        step = before.index(min(before))
-        i, j = (i - 1, j) if step == 0 else (i, j - 1) if step == 1 else (i - 1, j - 1)
+    path_i, path_j = dtw_path_cell_by_cell(cand, ref, min(n, max(1, math.ceil(0.1 * n))))
+    error = size = 0.0
+    for i, j in zip(path_i[::-1], path_j[::-1], strict=True):  # from the end, as the annex
         error += abs(float(cand[i]) - float(ref[j]))
         size += abs(float(ref[j]))
     ratio = error / size

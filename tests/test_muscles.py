@@ -9,10 +9,10 @@ import pinocchio as pin
 import pytest
 
 import pinneck
-from pinneck.exceptions import InputError
 from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
 from pinneck.physics.muscles import MuscleForces, MuscleParams, muscles_from_dict
 from pinneck.physics.simulate import NeckSystem
+from references import assert_error_names
 from test_dynamics import _energy_history, _quiet_tissue, _rotating_motion
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -185,11 +185,8 @@ def test_the_rhs_hot_path_includes_the_muscles(rng: np.random.Generator) -> None
      "keys kp, kd, max_moment, axes, source"),
 ])
 def test_bad_muscle_tables_name_the_key(table: dict, key: str, allowed: str) -> None:
-    with pytest.raises(InputError) as err:
-        muscles_from_dict(table, "my_tissue.toml")
-    assert err.value.key == key
-    assert allowed in str(err.value)
-    assert "my_tissue.toml" in str(err.value)
+    assert_error_names(lambda: muscles_from_dict(table, "my_tissue.toml"), key=key, allowed=allowed,
+                       file="my_tissue.toml")
 
 
 def test_tissue_file_round_trip_keeps_the_muscles(tmp_path) -> None:

@@ -18,19 +18,13 @@ from pinneck.analysis.validation.dtw import banded_dtw_path
 from pinneck.apps.sweep import Sweep, grid, run_sweep
 from pinneck.io.results import Result, Series, _csv_text, load_result
 from pinneck.physics import core
+from references import dtw_path_cell_by_cell, tiny_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 needs_core = pytest.mark.skipif(not core.available(), reason="compiled core not built")
 
-#: A cheap scenario with the high-rate output (plane lock, 40 ms, loose tolerances).
-TINY = {
-    "name": "tiny",
-    "model": {"urdf": "head_neck", "lock": "plane"},
-    "excitation": {"driven_point": "t1",
-                   "x": {"kind": "half_sine", "peak_g": -10.0, "duration": 0.05}},
-    "integration": {"t_end": 0.04, "rtol": 1e-3, "atol": 1e-5, "method": "CORE",
-                    "dt_out": 0.002, "dt_high_rate": 0.0005},
-}
+#: A cheap scenario with the high-rate output (40 ms).
+TINY = tiny_scenario("CORE", 0.04, dt_high_rate=0.0005)
 
 
 # ---------------------------------------------------------------------------------------
@@ -106,42 +100,6 @@ def test_a_bad_model_name_still_gets_the_loaders_message() -> None:
 # ISO/TS 18571's dynamic time warping
 
 
-def _brute_force_dtw(x: np.ndarray, y: np.ndarray, r: int) -> tuple[list[int], list[int]]:
-    """Cell by cell: D(i, j) = (x_i - y_j)² + min(up, left, diagonal) on |i - j| < r, and
-    the path back from (n-1, n-1) taking the first of equal costs (up, left, diagonal)."""
-    n = x.size
-    inf = float("inf")
-    cost = [[inf] * n for _ in range(n)]
-    for i in range(n):
-        for j in range(n):
-            if abs(i - j) >= r:
-                continue
-            local = float((x[i] - y[j]) ** 2)
-            if i == 0 and j == 0:
-                cost[i][j] = local
-                continue
-            up = cost[i - 1][j] if i > 0 else inf
-            left = cost[i][j - 1] if j > 0 else inf
-            diag = cost[i - 1][j - 1] if i > 0 and j > 0 else inf
-            cost[i][j] = local + min(min(up, left), diag)
-    i = j = n - 1
-    path_i, path_j = [i], [j]
-    while (i, j) != (0, 0):
-        up = cost[i - 1][j] if i > 0 else inf
-        left = cost[i][j - 1] if j > 0 else inf
-        diag = cost[i - 1][j - 1] if i > 0 and j > 0 else inf
-        best = min(min(up, left), diag)
-        if up <= best:
-            i -= 1
-        elif left <= best:
-            j -= 1
-        else:
-            i, j = i - 1, j - 1
-        path_i.append(i)
-        path_j.append(j)
-    return path_i[::-1], path_j[::-1]
-
-
 @pytest.mark.parametrize("kind", ["random", "ties", "equal", "zeros"])
 def test_banded_dtw_path_is_the_cell_by_cell_one(kind, rng) -> None:
     for n in (1, 2, 3, 7, 20, 41):
@@ -154,7 +112,7 @@ def test_banded_dtw_path_is_the_cell_by_cell_one(kind, rng) -> None:
             x, y = np.zeros(n), np.zeros(n)
         for r in sorted({1, max(1, n // 10), max(1, n // 3), n}):
             got = banded_dtw_path(x, y, r)
-            want = _brute_force_dtw(x, y, r)
+            want = dtw_path_cell_by_cell(x, y, r)
             assert got[0].tolist() == want[0] and got[1].tolist() == want[1], (n, r)
 
 

@@ -23,18 +23,12 @@ from pinneck.apps.sweep import (
     sweep_tissue,
 )
 from pinneck.exceptions import InputError
+from references import tiny_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: A very cheap scenario: plane lock, 30 ms, loose tolerances.
-BASE = {
-    "name": "tiny",
-    "model": {"urdf": "head_neck", "lock": "plane"},
-    "excitation": {"driven_point": "t1",
-                   "x": {"kind": "half_sine", "peak_g": -10.0, "duration": 0.05}},
-    "integration": {"t_end": 0.03, "rtol": 1e-3, "atol": 1e-5, "method": "BDF",
-                    "dt_out": 0.002},
-}
+#: A very cheap scenario (30 ms).
+BASE = tiny_scenario("BDF", 0.03)
 
 
 def tiny_sweep(runs: list[dict], injury: bool = False) -> Sweep:

@@ -41,7 +41,7 @@ class Bdf : public Driver<Bdf<System>, System> {
         atol_(atol), max_step_(max_step) {
     y_ = y0;
     f_.resize(n_);
-    rhs(t, y_, f_);
+    this->rhs(t, y_, f_);
     h_abs_ = initial_step(t0, y0);
     const double eps = std::numeric_limits<double>::epsilon();
     newton_tol_ = std::max(10 * eps / rtol, std::min(0.03, std::sqrt(rtol)));
@@ -56,15 +56,11 @@ class Bdf : public Driver<Bdf<System>, System> {
     D_.col(0) = y_;
     D_.col(1) = f_ * h_abs_;
     jacobian(t, y_);
-    g_ = sys_.event(y_);
-    if (t_bound_ == t) status = 1;
+    this->g_ = this->sys_.event(y_);
+    if (this->t_bound_ == t) status = 1;
   }
 
  private:
-  using Base::g_;
-  using Base::rhs;
-  using Base::sys_;
-  using Base::t_bound_;
   int n_;
   double rtol_, atol_, max_step_;
   Eigen::VectorXd y_, f_;
@@ -76,12 +72,12 @@ class Bdf : public Driver<Bdf<System>, System> {
 
   void jacobian(double tt, const Eigen::VectorXd& y) {
     ++njev;
-    sys_.newton_data(tt, y);
+    this->sys_.newton_data(tt, y);
   }
   double norm(const Eigen::VectorXd& x) const { return x.norm() / std::sqrt(double(x.size())); }
 
   double initial_step(double t0, const Eigen::VectorXd& y0) {  // common.select_initial_step
-    const double interval = std::abs(t_bound_ - t0);
+    const double interval = std::abs(this->t_bound_ - t0);
     if (interval == 0.0) return 0.0;
     const Eigen::VectorXd scale = (atol_ + y0.array().abs() * rtol_).matrix();
     const double d0 = norm((y0.array() / scale.array()).matrix());
@@ -90,7 +86,7 @@ class Bdf : public Driver<Bdf<System>, System> {
     h0 = std::min(h0, interval);
     const Eigen::VectorXd y1 = y0 + h0 * f_;
     Eigen::VectorXd f1(n_);
-    rhs(t0 + h0, y1, f1);
+    this->rhs(t0 + h0, y1, f1);
     const double d2 = norm(((f1 - f_).array() / scale.array()).matrix()) / h0;
     double h1;
     if (d1 <= 1e-15 && d2 <= 1e-15) {
@@ -126,10 +122,10 @@ class Bdf : public Driver<Bdf<System>, System> {
     int k = 0;
     bool converged = false;
     for (; k < kNewtonMaxIter; ++k) {
-      rhs(t_new, y, f);
+      this->rhs(t_new, y, f);
       if (!f.allFinite()) break;
       b = c * f - psi - d;
-      sys_.solve(b, dy);
+      this->sys_.solve(b, dy);
       const double dy_norm = norm((dy.array() / scale.array()).matrix());
       const bool have_rate = dy_norm_old >= 0.0;
       const double rate = have_rate ? dy_norm / dy_norm_old : 0.0;
@@ -150,7 +146,7 @@ class Bdf : public Driver<Bdf<System>, System> {
 
   void factor(double c) {
     ++nlu;
-    sys_.factor(c);
+    this->sys_.factor(c);
     lu_valid_ = true;
   }
 
@@ -185,8 +181,8 @@ class Bdf : public Driver<Bdf<System>, System> {
       }
       double h = h_abs;
       t_new = tt + h;
-      if (t_new - t_bound_ > 0) {
-        t_new = t_bound_;
+      if (t_new - this->t_bound_ > 0) {
+        t_new = this->t_bound_;
         change_d(order, std::abs(t_new - tt) / h_abs);
         n_equal_steps_ = 0;
         lu_valid_ = false;

@@ -72,13 +72,13 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
     for (Vec* v : {&ewt_, &acor_, &ycor_, &y_, &ypred_, &f_, &f_pred_, &delta_, &b_, &tmp_})
       v->setZero(n_);
     y_ = y0;
-    g_ = sys_.event(y0);
-    if (t_bound_ == t) {
+    this->g_ = this->sys_.event(y0);
+    if (this->t_bound_ == t) {
       status = 1;
       return;
     }
     Vec f0(n_);
-    rhs(t, y0, f0);
+    this->rhs(t, y0, f0);
     zn_.col(1) = f0;
     set_weights();
     if (!initial_step()) {
@@ -90,10 +90,6 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   }
 
  private:
-  using Base::g_;
-  using Base::rhs;
-  using Base::sys_;
-  using Base::t_bound_;
   int n_;
   double rtol_, hmax_inv_;
   Vec atol_, ewt_, acor_, ycor_, y_, ypred_, f_, f_pred_, delta_, b_, tmp_;
@@ -127,8 +123,8 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   // CVODE's initial step (cvode_parts.hpp), within max_step.
   bool initial_step() {
     const char* why = nullptr;
-    auto f = [this](double tt, const Vec& y, Vec& out) { rhs(tt, y, out); };
-    if (!cvode::initial_step(f, t, t_bound_, zn_.col(0), zn_.col(1), ewt_, h_, why))
+    auto f = [this](double tt, const Vec& y, Vec& out) { this->rhs(tt, y, out); };
+    if (!cvode::initial_step(f, t, this->t_bound_, zn_.col(0), zn_.col(1), ewt_, h_, why))
       return fail(why);
     if (h_ * hmax_inv_ > 1.0) h_ = 1.0 / hmax_inv_;
     return true;
@@ -140,7 +136,8 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   void predict() {
     t += h_;
     const double eps = std::numeric_limits<double>::epsilon();
-    if (t > t_bound_ || t_bound_ - t <= 100 * eps * (std::abs(t) + h_)) t = t_bound_;
+    const double t_bound = this->t_bound_;
+    if (t > t_bound || t_bound - t <= 100 * eps * (std::abs(t) + h_)) t = t_bound;
     cvode::predict(zn_, q_);
   }
 
@@ -173,12 +170,12 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
                       convfail == kFailOther;
     if (jbad) {
       ++njev;
-      sys_.newton_data(t, ypred_);
+      this->sys_.newton_data(t, ypred_);
       nstlj_ = nst_;
     }
     jcur_ = jbad;
     ++nlu;
-    sys_.factor(gamma_);
+    this->sys_.factor(gamma_);
     gammap_ = gamma_;
     gamrat_ = 1.0;
     crate_ = 1.0;
@@ -188,14 +185,14 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
   // The corrector from the predictor zn_[0]: 0 converged (ycor_, acnrm_), 1 recoverable.
   int newton(bool have_f_pred) {
     ycor_.setZero();
-    if (!have_f_pred) rhs(t, ypred_, f_pred_);
+    if (!have_f_pred) this->rhs(t, ypred_, f_pred_);
     if (!f_pred_.allFinite()) return 1;
     const Vec* f = &f_pred_;  // f at the current iterate
     double delp = 0.0;
     for (int m = 0;; ++m) {
       ++newton_iterations;
       b_ = gamma_ * *f - rl1_ * zn_.col(1) - ycor_;
-      sys_.solve(b_, delta_);
+      this->sys_.solve(b_, delta_);
       if (gamrat_ != 1.0) delta_ *= 2.0 / (1.0 + gamrat_);
       ycor_ += delta_;
       const double del = wrms(delta_);
@@ -208,7 +205,7 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
       if ((m >= 1 && del > kDivergence * delp) || m + 1 >= kMaxCorrections) return 1;
       delp = del;
       y_ = ypred_ + ycor_;
-      rhs(t, y_, f_);
+      this->rhs(t, y_, f_);
       if (!f_.allFinite()) return 1;
       f = &f_;
     }
@@ -301,8 +298,8 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
 
   bool step() {  // cvStep
     const double eps = std::numeric_limits<double>::epsilon();
-    if (t + hprime_ > t_bound_) {  // CVODE's tstop: end the last step on t_bound
-      hprime_ = t_bound_ - t;
+    if (t + hprime_ > this->t_bound_) {  // CVODE's tstop: end the last step on t_bound
+      hprime_ = this->t_bound_ - t;
       eta_ = hprime_ / h_;
     }
     if (nst_ > 0 && hprime_ != h_) {  // cvAdjustParams
@@ -357,7 +354,7 @@ class Cvbdf : public Driver<Cvbdf<System>, System> {
         hscale_ = h_;
         qwait_ = kLongWait;
         y_ = zn_.col(0);
-        rhs(t, y_, tmp_);
+        this->rhs(t, y_, tmp_);
         zn_.col(1) = h_ * tmp_;
       }
     }
