@@ -13,8 +13,8 @@ HELP = "fit the tissue parameters to NBDL volunteers and Panjabi 2001"
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Register the ``calibrate`` sub-command."""
-    from pinneck.analysis.nbdl import NBDL_OPTIONS
     from pinneck.apps.calibration import DYNAMIC, SHORTFALL_WEIGHT
+    from pinneck.physics import core
     from pinneck.physics.simulate import IMPLICIT
 
     params = "; ".join(f"{p.name} [{p.unit}] in [{p.lower:g}, {p.upper:g}]: {p.what}"
@@ -55,7 +55,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "(default: budget/4, at most 6; 1: Nelder-Mead from the start point)")
     p.add_argument("--method", choices=sorted(IMPLICIT), default=None,
                    help=f"integration method of the NBDL runs (default CORE, the compiled "
-                   f"core, where it is built, else {NBDL_OPTIONS['method']}; CVODE needs "
+                   f"core, where it is built, else {core.FALLBACK}; CVODE needs "
                    "scikit-sundae; the method is recorded in the fit's provenance)")
     p.add_argument("--workers", type=int, default=None,
                    help="processes running an evaluation's subjects (default: one per core; "
@@ -71,7 +71,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from pinneck.analysis.nbdl import NBDL_OPTIONS, RESPONSE_COLUMNS
+    from pinneck.analysis.nbdl import RESPONSE_COLUMNS
     from pinneck.analysis.validation import load_nbdl
     from pinneck.apps.calibration import ACCEPTANCE, calibrate, tissue_dict
     from pinneck.exceptions import InputError
@@ -83,7 +83,9 @@ def _run(args: argparse.Namespace) -> int:
             raise InputError("--channels", None, c, "channels among " + ", ".join(
                 RESPONSE_COLUMNS))
     if args.method is None:
-        args.method = _default_method(args.subjects, str(NBDL_OPTIONS["method"]))
+        from pinneck.physics import core
+
+        args.method = _default_method(args.subjects, core.FALLBACK)
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers", None, args.workers, "a positive number of processes")
     if args.budget < 1:
