@@ -7,7 +7,7 @@ the key, the value found and what is allowed.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -105,6 +105,36 @@ def string(source: str | Path, key: str | None, value: Any, allowed: str) -> str
             ord(c) < 32 for c in value):
         raise InputError(source, key, value, allowed)
     return value
+
+
+def table(source: str | Path, key: str, value: Any, keys: Sequence[str]) -> Mapping[str, Any]:
+    """``value`` if it is a TOML table (a mapping) whose keys are all among ``keys``.
+
+    Args:
+        source: File the table came from.
+        key: The table's dotted key (``"muscles.activation"``); an unknown key is named
+            ``key.unknown``.
+        value: The table.
+        keys: The keys allowed.
+
+    Raises:
+        InputError: Not a table, or a key not among ``keys``.
+    """
+    allowed = ", ".join(keys)
+    if not isinstance(value, Mapping):
+        raise InputError(source, key, value, "a table with keys " + allowed)
+    for k in value:
+        if k not in keys:
+            raise InputError(source, f"{key}.{k}", k, "keys " + allowed)
+    return value
+
+
+def optional_text(source: str | Path, key: str, value: Mapping[str, Any], name: str) -> str:
+    """``value[name]`` if it is a string, ``""`` if absent (a table's free-text field)."""
+    text = value.get(name, "")
+    if not isinstance(text, str):
+        raise InputError(source, f"{key}.{name}", text, "a string")
+    return text
 
 
 def instance(source: str, key: str, value: Any, kinds: type | tuple[type, ...],

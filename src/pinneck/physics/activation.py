@@ -30,12 +30,12 @@ the pulse here because the head lags the torso), not a feedback of the head's mo
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from pinneck.checks import values as values_check
 from pinneck.exceptions import InputError
 
 #: Keys of a ``[muscles.activation]`` table, with their units and allowed ranges.
@@ -84,13 +84,7 @@ def activation_from_dict(table: Any, source: str) -> ActivationParams:
     Raises:
         InputError: A missing, unknown or bad key; the message names file, key and value.
     """
-    if not isinstance(table, Mapping):
-        raise InputError(source, "muscles.activation", table,
-                         "a table with keys " + ", ".join([*KEYS, "source"]))
-    for key in table:
-        if key not in KEYS and key != "source":
-            raise InputError(source, f"muscles.activation.{key}", key,
-                             "keys " + ", ".join([*KEYS, "source"]))
+    table = values_check.table(source, "muscles.activation", table, [*KEYS, "source"])
     values: dict[str, float] = {}
     for key, (unit, lo, hi) in KEYS.items():
         if key not in table:
@@ -105,9 +99,7 @@ def activation_from_dict(table: Any, source: str) -> ActivationParams:
             what = "in (0, 1]" if key == "tone" else f"in [{lo:g}, {hi:g}] {unit}"
             raise InputError(source, f"muscles.activation.{key}", v, f"a finite number {what}")
         values[key] = float(v)
-    src = table.get("source", "")
-    if not isinstance(src, str):
-        raise InputError(source, "muscles.activation.source", src, "a string")
+    src = values_check.optional_text(source, "muscles.activation", table, "source")
     return ActivationParams(**values, source=src)
 
 

@@ -34,13 +34,13 @@ isolated-segment tests (Panjabi) have none.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
+from pinneck.checks import values as values_check
 from pinneck.checks.physical import check_muscle_value
 from pinneck.exceptions import InputError
 from pinneck.physics.activation import ActivationParams, activation_from_dict
@@ -89,11 +89,7 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
     Raises:
         InputError: A missing, unknown or bad key; the message names file, key and value.
     """
-    if not isinstance(table, Mapping):
-        raise InputError(source, "muscles", table, "a table with keys " + ", ".join(KEYS))
-    for key in table:
-        if key not in KEYS:
-            raise InputError(source, f"muscles.{key}", key, "keys " + ", ".join(KEYS))
+    table = values_check.table(source, "muscles", table, KEYS)
     values: dict[str, float] = {}
     for key, unit in _UNITS.items():
         if key not in table:
@@ -111,9 +107,7 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
             or any(a not in AXES for a in axes) or len(set(axes)) != len(axes)):
         raise InputError(source, "muscles.axes", axes,
                          "a non-empty list of distinct axes among " + ", ".join(AXES))
-    src = table.get("source", "")
-    if not isinstance(src, str):
-        raise InputError(source, "muscles.source", src, "a string")
+    src = values_check.optional_text(source, "muscles", table, "source")
     act = (activation_from_dict(table["activation"], source) if "activation" in table
            else None)
     return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src,
