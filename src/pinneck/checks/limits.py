@@ -94,7 +94,8 @@ MAX_TISSUE: dict[str, dict[str, float]] = {
 #: and N·m: the shipped fit is kp 150, kd 13, max_moment 28 N·m; the neck's maximal voluntary
 #: extension moment is of order 30-60 N·m (Vasavada et al. 2001, Spine 26:1904), so 500 N·m
 #: is no neck, and gains 100x the fit's are no reflex.
-MAX_MUSCLE: dict[str, float] = {"kp": 1e4, "kd": 1e3, "max_moment": 500.0}
+MAX_MUSCLE: dict[str, float] = {"kp": 1e4, "kd": 1e3, "max_moment": 500.0,
+                                "joint_damping": 1e3}
 
 # --------------------------------------------------------------------------- integration
 #: Largest relative tolerance: beyond a 10 % error per step the step control controls nothing

@@ -23,6 +23,11 @@ coordinates is J_w^T M, with J_w the head's angular Jacobian with respect to the
 torso's motion is prescribed, so the torso's share does nothing). Joint loads from inverse
 dynamics include it, as a load cell's section force includes the muscles it cuts.
 
+The muscles also damp every joint they cross: ``joint_damping`` [N·m·s/rad] is added to the
+c0 of the components of their axes (``ry`` for ``"y"``) of every joint between torso and head
+while they act (:mod:`pinneck.physics.muscle_damping`). The tissue's own c0 is then the
+passive tissue's, what a post-mortem specimen (muscles off) keeps.
+
 With a ``[muscles.activation]`` table the moment is multiplied by an activation a(t) that
 rises after a reflex delay with the pulse (:mod:`pinneck.physics.activation`; the run's
 :class:`pinneck.physics.simulate.NeckSystem` applies it, as ``NeckSystem.activation``).
@@ -48,7 +53,8 @@ from pinneck.physics.activation import ActivationParams, activation_from_dict
 #: World axes a muscle set may act about.
 AXES: tuple[str, ...] = ("x", "y", "z")
 #: Keys of a ``[muscles]`` table.
-KEYS: tuple[str, ...] = ("kp", "kd", "max_moment", "axes", "source", "activation")
+KEYS: tuple[str, ...] = ("kp", "kd", "max_moment", "axes", "source", "activation",
+                         "joint_damping")
 _UNITS = {"kp": "N·m/rad", "kd": "N·m·s/rad", "max_moment": "N·m"}
 
 
@@ -64,6 +70,8 @@ class MuscleParams:
         source: Where the numbers come from.
         activation: Reflex activation (:mod:`pinneck.physics.activation`): the moment is multiplied
             by a(t); None: always fully active (a = 1).
+        joint_damping: Damping the muscles add to every joint they cross, about their axes
+            [N·m·s/rad] (>= 0; 0: none; :mod:`pinneck.physics.muscle_damping`).
     """
 
     kp: float
@@ -72,6 +80,7 @@ class MuscleParams:
     axes: tuple[str, ...] = ("y",)
     source: str = ""
     activation: ActivationParams | None = None
+    joint_damping: float = 0.0
 
     def to_toml(self) -> list[str]:
         """Lines of the ``[muscles]`` table."""
@@ -79,6 +88,8 @@ class MuscleParams:
         src = self.source.replace("\\", "\\\\").replace('"', '\\"')
         return ["[muscles]", f"kp = {self.kp!r}  # N·m/rad", f"kd = {self.kd!r}  # N·m·s/rad",
                 f"max_moment = {self.max_moment!r}  # N·m", f"axes = [{axes}]",
+                *([f"joint_damping = {self.joint_damping!r}  # N·m·s/rad"]
+                  if self.joint_damping else []),
                 f'source = "{src}"', "",
                 *(self.activation.to_toml() if self.activation is not None else [])]
 
@@ -110,8 +121,15 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
     src = values_check.optional_text(source, "muscles", table, "source")
     act = (activation_from_dict(table["activation"], source) if "activation" in table
            else None)
+    damping = table.get("joint_damping", 0.0)
+    if (isinstance(damping, bool) or not isinstance(damping, int | float)
+            or not math.isfinite(damping) or damping < 0):
+        raise InputError(source, "muscles.joint_damping", damping,
+                         "a non-negative finite number in N·m·s/rad (0: none)")
+    check_muscle_value(source, "muscles.joint_damping", "joint_damping", float(damping),
+                       "N·m·s/rad")
     return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src,
-                        act)
+                        act, float(damping))
 
 
 class MuscleForces:

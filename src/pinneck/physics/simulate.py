@@ -30,6 +30,7 @@ from pinneck.physics.activation import Activation
 from pinneck.physics.channels import compute_channels, criteria_channels
 from pinneck.physics.dynamics import HybridDynamics
 from pinneck.physics.excitation import TorsoMotion, TorsoState
+from pinneck.physics.muscle_damping import with_joint_damping
 from pinneck.physics.muscles import MuscleForces
 from pinneck.physics.options import IMPLICIT, METHODS, IntegrationOptions, output_times
 from pinneck.physics.progress import ProgressBar
@@ -74,6 +75,8 @@ class NeckSystem:
         self.muscles = (MuscleForces(self.dynamics.model, neck.body("head").frame_id,
                                      motion.state(0.0).q, tissue.muscles, neck_q0=self.q0)
                         if muscles and tissue.muscles is not None else None)
+        if self.muscles is not None and tissue.muscles is not None:  # the muscles damp too
+            self.params = with_joint_damping(self.params, neck, tissue.muscles)
         #: Reflex activation a(t) of the muscles (pinneck.physics.activation), None: always 1.
         self.activation = (Activation(motion, tissue.muscles.activation)
                            if self.muscles is not None and tissue.muscles is not None

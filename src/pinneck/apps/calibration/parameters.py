@@ -74,6 +74,11 @@ DYNAMIC: tuple[Parameter, ...] = (
               "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
     Parameter("shear_y_k1", 1.0e6, 1.0e9, 8.0e6, True, "N/m²",
               "y (lateral) shear stiffening beyond ±1 mm, every joint"),
+    Parameter("muscle_c0", 0.0, 20.0, 0.0, False, "N·m·s/rad",
+              "muscles: ry damping they add to every joint torso-head while they act "
+              "(ry_c0, upper_c0: the passive tissue's; pinneck.physics.muscle_damping)"),
+    Parameter("lateral_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad",
+              "rx, rz damping inside the range (absent: as ry, ry_c0 + muscle_c0)"),
 )
 #: Reflex latency of the neck muscles after the sled's onset [s] (not fitted).
 REFLEX_DELAY_S = 0.07
@@ -123,6 +128,10 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     fits = panjabi_fits()
     damp = {"c0": x["ry_c0"], "c1": x["ry_c1"]}
     dsrc = f"c0, c1 {fit_note} (ry_c0, ry_c1)"
+    # rx, rz: their own c0 (lateral_c0), else as ry's whole (live) damping
+    side = {"c0": x.get("lateral_c0", x["ry_c0"] + x.get("muscle_c0", 0.0)), "c1": x["ry_c1"]}
+    ssrc = (f"c0 {fit_note} (lateral_c0), c1 {fit_note} (ry_c1)" if "lateral_c0" in x
+            else dsrc)
     joints: dict[str, dict[str, Any]] = {}
     for (joint, comp), (fit, src) in fits.items():
         upper = joint in UPPER and comp == "ry"
@@ -145,7 +154,8 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
                f"upper_c0: upper cervical spine); xmin of the Panjabi fit x upper_ext = "
                f"{x.get('upper_ext', 1.0):.4g} ({fit_note}); c1 {fit_note} (ry_c1)"
                } if upper else {}
-        joints.setdefault(joint, {})[comp] = {**vals, **damp, "source": src + note + "; " + dsrc,
+        dmp, dsc = (damp, dsrc) if comp == "ry" else (side, ssrc)
+        joints.setdefault(joint, {})[comp] = {**vals, **dmp, "source": src + note + "; " + dsc,
                                               **own}
     c67 = fits[(PANJABI_LEVEL_JOINTS["C6C7"], "ry")][0]
     t1 = stiffen(c67, x["ry_stiffen"] * x["t1_scale"], x["ry_k0"])
@@ -173,6 +183,10 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     muscles = {"kp": x["muscle_kp"], "kd": x["muscle_kd"], "max_moment": x["muscle_max"],
                "axes": ["y"], "source": f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, "
                "muscle_max); flexion-extension only (the NBDL tests load no other axis)"}
+    if x.get("muscle_c0", 0.0) > 0.0:
+        muscles["joint_damping"] = x["muscle_c0"]
+        muscles["source"] += (f"; joint_damping {fit_note} (muscle_c0: the c0 the muscles add "
+                              "to every joint's ry; the tissue's own c0 is the passive one)")
     if "muscle_tone" in x:
         muscles["activation"] = {
             "tone": x["muscle_tone"], "reference_acceleration": x["muscle_aref"],

@@ -1,0 +1,68 @@
+"""The muscles' damping of the joints they cross: live neck against post-mortem specimen.
+
+The stop law's c0 [N·m·s/rad] of a rotation lumps every rate-dependent resistance of a
+joint. In a live neck part of it is the muscles': a toned muscle resists lengthening in
+proportion to its rate (Hill's force-velocity relation, whose slope grows with the
+activation), and the neck muscles cross every joint from T1 to the skull. A post-mortem
+specimen (PMHS) keeps the ligaments', discs' and facets' own damping only. One c0 cannot
+serve both: fitted to the volunteers (NBDL) it makes the PMHS rear case's lower neck resist
+its first 80 ms almost by damping alone (at 60 ms, C6-C7 carries 7 N·m of damping and no
+elastic moment: ``docs/validation.md``, "The muscles' joint damping").
+
+So a tissue set's ``[muscles] joint_damping`` [N·m·s/rad] is added to c0 of the components
+of the muscles' axes (``ry`` for ``"y"``) of every joint between the torso and the head
+while the muscles act (:class:`pinneck.physics.simulate.NeckSystem` with ``muscles=True``);
+with the muscles off (``[tissue] muscles = false``, the passive PMHS cases) the joints keep
+the tissue's own, passive, c0. The moment is constant in time (not multiplied by the
+activation: the torso's motion is prescribed, and a time-varying c0 would be a new input of
+the compiled core). The jaw's hinge is not crossed by the neck muscles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from pinneck.occupant.model import NeckModel
+from pinneck.physics.muscles import MuscleParams
+from pinneck.physics.tissue.law import StopLawArrays
+
+
+def head_path(neck: NeckModel) -> list[str]:
+    """Names of the connections between the torso and the head, head first."""
+    by_child = {c.child: c for c in neck.connections}
+    out: list[str] = []
+    body = "head"
+    while body in by_child:
+        conn = by_child[body]
+        out.append(conn.name)
+        body = conn.parent
+    return out
+
+
+def damped_coordinates(neck: NeckModel, muscles: MuscleParams) -> np.ndarray:
+    """Indices into the neck velocity vector that the muscles damp, shape (m,)."""
+    comps = {"r" + a for a in muscles.axes}
+    on_path = set(head_path(neck))
+    return np.array([c.v_slice.start + i for c in neck.connections if c.name in on_path
+                     for i, k in enumerate(c.components) if k in comps], dtype=int)
+
+
+def with_joint_damping(params: StopLawArrays, neck: NeckModel,
+                       muscles: MuscleParams) -> StopLawArrays:
+    """The stop-law arrays with the muscles' joint damping added to c0 (a copy).
+
+    Args:
+        params: The tissue's arrays (:meth:`pinneck.physics.tissue.TissueSet.arrays_for`).
+        neck: The model they belong to.
+        muscles: The acting muscles; ``joint_damping`` [N·m·s/rad] is added.
+
+    Returns:
+        ``params`` itself when ``joint_damping`` is 0, else a copy with the new c0.
+    """
+    if not muscles.joint_damping:
+        return params
+    c0 = np.array(params.c0, dtype=float, copy=True)
+    c0[damped_coordinates(neck, muscles)] += muscles.joint_damping
+    return replace(params, c0=c0)
