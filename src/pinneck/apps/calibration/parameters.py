@@ -180,13 +180,15 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         f"±1 mm (not measured), {fit_note} (shear_k1); damping c0 ~0.5 of critical for a "
         "0.25 kg vertebra")
     head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
-    muscles = {"kp": x["muscle_kp"], "kd": x["muscle_kd"], "max_moment": x["muscle_max"],
-               "axes": ["y"], "source": f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, "
-               "muscle_max); flexion-extension only (the NBDL tests load no other axis)"}
+    msrc = (f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, muscle_max); "
+            "flexion-extension only (the NBDL tests load no other axis)")
+    muscles: dict[str, Any] = {"kp": x["muscle_kp"], "kd": x["muscle_kd"],
+                               "max_moment": x["muscle_max"], "axes": ["y"], "source": msrc}
     if x.get("muscle_c0", 0.0) > 0.0:
         muscles["joint_damping"] = x["muscle_c0"]
-        muscles["source"] += (f"; joint_damping {fit_note} (muscle_c0: the c0 the muscles add "
-                              "to every joint's ry; the tissue's own c0 is the passive one)")
+        muscles["source"] = msrc + (f"; joint_damping {fit_note} (muscle_c0: the c0 the muscles"
+                                    " add to every joint's ry; the tissue's own c0 is the "
+                                    "passive one)")
     if "muscle_tone" in x:
         muscles["activation"] = {
             "tone": x["muscle_tone"], "reference_acceleration": x["muscle_aref"],
