@@ -46,6 +46,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinneck.checks import values as values_check
+from pinneck.checks.limits import MAX_MUSCLE
 from pinneck.checks.physical import check_muscle_value
 from pinneck.exceptions import InputError
 from pinneck.physics.activation import ActivationParams, activation_from_dict
@@ -121,13 +122,10 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
     src = values_check.optional_text(source, "muscles", table, "source")
     act = (activation_from_dict(table["activation"], source) if "activation" in table
            else None)
-    damping = table.get("joint_damping", 0.0)
-    if (isinstance(damping, bool) or not isinstance(damping, int | float)
-            or not math.isfinite(damping) or damping < 0):
-        raise InputError(source, "muscles.joint_damping", damping,
-                         "a non-negative finite number in N·m·s/rad (0: none)")
-    check_muscle_value(source, "muscles.joint_damping", "joint_damping", float(damping),
-                       "N·m·s/rad")
+    damping = values_check.number(source, "muscles.joint_damping",
+                                  table.get("joint_damping", 0.0), lo=0.0,
+                                  hi=MAX_MUSCLE["joint_damping"], unit="N·m·s/rad",
+                                  why="0: none; see docs/tissue.md")
     return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src,
                         act, float(damping))
 
