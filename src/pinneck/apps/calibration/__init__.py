@@ -22,10 +22,14 @@
      strength. Isolated segments have no muscles, so the Panjabi terms do not see them;
    * ``shear_k1``: the antero-posterior shear (``x``) stiffening beyond the ±1 mm stop of
      every joint [N/m²]. Moroney's data give the shear stiffness inside the range (k0), not
-     what happens beyond it, which the literature set only assumed.
+     what happens beyond it, which the literature set only assumed;
+   * ``muscle_c0``: the ry damping the acting muscles add to every joint torso-head
+     (``[muscles] joint_damping``, :mod:`pinneck.physics.muscle_damping`) [N·m·s/rad]; with it
+     ``ry_c0`` and ``upper_c0`` are the passive tissue's, what the PMHS cases keep;
+     ``lateral_c0``: c0 of rx and rz [N·m·s/rad] (absent: ry's, ``ry_c0 + muscle_c0``).
 
-   The other translation constants (y, z, and x's k0, c0, c1 and stops) and the rx, rz
-   damping are not fitted (see :data:`TRANSLATIONS`).
+   The other translation constants (y, z, and x's k0, c0, c1 and stops) are not fitted (see
+   :data:`TRANSLATIONS`).
 """
 
 from pinneck.analysis.panjabi import K0_ROT, panjabi_fits, panjabi_residuals, stiffen
