@@ -33,11 +33,14 @@ needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
 def test_stemper_case_runs_compiled_as_python_bdf() -> None:
     """The validation catalogue's Stemper 2004 case (a 25 deg start posture, rear pulse) runs
     compiled, and agrees with scipy's BDF on the Python twin within the tolerance (both at
-    rtol 1e-6: 3e-5 of each channel's peak, as in test_core_run_agrees_with_python_bdf)."""
+    rtol 1e-8: 3e-5 of each channel's peak, as in test_core_run_agrees_with_python_bdf).
+    With the passive joints' own damping (the muscles' share off) C2-C3 reaches its extension
+    stop at about 91 ms, and there the two loops' C0-C1 moments differ by 5e-5 of its peak at
+    rtol 1e-6, 1.3e-5 at 1e-7 and 9e-8 at 1e-8 (convergent): hence 1e-8."""
     sc = load_scenario(Path(str(files("pinneck") / "data" / "cases"
                                 / "stemper2004_rear_1.8mps.toml")))
     assert sc.posture is not None
-    runs = {m: replace(sc, options=replace(sc.options, method=m, rtol=1e-6, atol=1e-8)).run()
+    runs = {m: replace(sc, options=replace(sc.options, method=m, rtol=1e-8, atol=1e-10)).run()
             for m in ("CORE", "BDF")}
     a, b = runs["CORE"], runs["BDF"]
     assert a.meta["integration"]["engine"] == "compiled"
