@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from pinneck.analysis.iir import lfilter, lfilter_zi
 from pinneck.exceptions import InputError
 
 #: Channel frequency classes defined by SAE J211/1 [Hz].
@@ -306,9 +307,7 @@ def cfc_filter(
         pad = t.size - 1
     column = x.reshape(t.size, -1)
     out = np.empty_like(column)
-    from scipy import signal as _sp_signal  # on first use: costs ~0.3 s to import
-
-    zi = _sp_signal.lfilter_zi(b, a)
+    zi = lfilter_zi(b, a)
     for j in range(column.shape[1]):
         out[:, j] = _filtfilt_padded(b, a, zi, column[:, j], pad)
     return out.reshape(x.shape)
@@ -319,14 +318,12 @@ def _filtfilt_padded(
     x: NDArray[np.float64], pad: int,
 ) -> NDArray[np.float64]:
     """Point-reflect ``pad`` samples at each end, filter forward and backward, cut the pads."""
-    from scipy import signal as _sp_signal
-
     if pad > 0:
         left = 2.0 * x[0] - x[pad:0:-1]
         right = 2.0 * x[-1] - x[-2 : -pad - 2 : -1]
         x = np.concatenate([left, x, right])
-    forward, _ = _sp_signal.lfilter(b, a, x, zi=zi * x[0])
-    backward, _ = _sp_signal.lfilter(b, a, forward[::-1], zi=zi * forward[-1])
+    forward = lfilter(b, a, x, zi * x[0])
+    backward = lfilter(b, a, forward[::-1], zi * forward[-1])
     y = backward[::-1]
     return y[pad : y.size - pad] if pad > 0 else y
 
