@@ -9,7 +9,6 @@ thousand times too short.
 
 from __future__ import annotations
 
-import io
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -17,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from pinneck.checks import limits
-from pinneck.checks.files import decode
+from pinneck.checks.csvtable import CsvTable, read_csv_table
 from pinneck.exceptions import InputError
 
 #: Factor to seconds of each declared time unit.
@@ -25,38 +24,16 @@ TIME_UNITS: Mapping[str, float] = {"s": 1.0, "ms": 1e-3}
 _DOCS = "docs/inputs.md"
 
 
-def read_csv_frame(path: Path) -> Any:
-    """A pandas DataFrame of a UTF-8 CSV file with a header row, every cell as text.
+def read_csv_frame(path: Path) -> CsvTable:
+    """The cells of a UTF-8 CSV file with a header row, every cell as text (NaN if missing).
+
+    :func:`pinneck.checks.csvtable.read_csv_table`: ``frame.columns``, ``frame[column]`` (a
+    list of cells), ``len(frame)`` and ``frame.lines`` (the file line of each row).
 
     Raises:
         InputError: Not readable, not UTF-8, empty, or not parsable as CSV (with the line).
     """
-    import pandas as pd
-
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise InputError(path, None, str(path), f"a readable CSV file ({exc.strerror})") from None
-    text = decode(raw, path)
-    if not text.strip():
-        raise InputError(path, None, "an empty file", "a CSV file with a header row", line=1)
-    try:
-        frame = pd.read_csv(io.StringIO(text), dtype=str, skipinitialspace=True)
-    except Exception as exc:  # pandas raises assorted parser errors; keep its first line
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        line = _line_of(first)
-        raise InputError(path, None, "unreadable CSV", f"a CSV file with a header row and "
-                         f"the same number of fields on every line ({first})",
-                         line=line) from None
-    frame.columns = [str(c).strip() for c in frame.columns]
-    return frame
-
-
-def _line_of(message: str) -> int | None:
-    import re
-
-    m = re.search(r"line (\d+)", message)
-    return int(m.group(1)) if m else None
+    return read_csv_table(path)
 
 
 def numeric_column(path: str | Path, column: str, cells: Sequence[Any],

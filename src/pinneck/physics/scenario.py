@@ -172,7 +172,7 @@ def read_column_table(src: str, key: str, table: Mapping[str, Any], base: Path,
         raise InputError(src, f"{key}.time_unit", tunit, "one of " + ", ".join(_TIME_UNITS))
     if not isinstance(unit, str) or unit not in units:
         raise InputError(src, f"{key}.unit", unit, "one of " + ", ".join(units))
-    lines = list(range(2, 2 + len(frame)))
+    lines = frame.lines
     t_file = numeric_column(path, tcol, list(frame[tcol]))
     t = check_time_column(path, tcol, t_file, tunit, lines, min_samples=4)
     y = numeric_column(path, col, list(frame[col])) * units[unit]
