@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from pinneck.checks import limits
 from pinneck.checks.files import read_text
+from pinneck.checks.urdf_tree import UrdfTree, urdf_tree
 from pinneck.exceptions import ModelError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -73,6 +74,22 @@ def check_urdf_file(path: str | Path) -> None:
         ModelError: (an InputError) naming the file, the line, the link or joint and the
             attribute, the value found and what is allowed.
     """
+    _checked_root(path)
+
+
+def read_urdf_tree(path: str | Path) -> UrdfTree:
+    """Check a URDF file (:func:`check_urdf_file`) and read its tree without yourdfpy.
+
+    The records of :mod:`pinneck.checks.urdf_tree` (what loading a model and drawing it use).
+
+    Raises:
+        ModelError: The file fails a check, or has a geometry pinneck cannot read.
+    """
+    return urdf_tree(Path(path), _checked_root(path))
+
+
+def _checked_root(path: str | Path) -> Any:
+    """The XML root of a checked URDF file (see :func:`check_urdf_file`)."""
     from lxml import etree
 
     p = Path(path)
@@ -102,6 +119,7 @@ def check_urdf_file(path: str | Path) -> None:
                                  line=elem.sourceline)
     for inertial in root.iter("inertial"):
         _check_inertial(p, inertial)
+    return root
 
 
 def read_urdf_file(path: str | Path, *, scene_graph: bool = False) -> yourdfpy.URDF:

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from pinneck.checks.files import path_of
-from pinneck.checks.urdf import read_urdf_file
+from pinneck.checks.urdf import read_urdf_tree
+from pinneck.checks.urdf_tree import Joint, Link
 from pinneck.exceptions import ImpossibleInertiaError, InputError, ModelError, NotFoundError
 from pinneck.occupant.model_check import check_inertia
 from pinneck.occupant.seed_tables import CHAIN_ORDER  # the URDF chain's component order
@@ -176,7 +176,7 @@ def _se3(matrix: np.ndarray | None) -> pin.SE3:
     return pin.SE3(m[:3, :3].copy(), m[:3, 3].copy())
 
 
-def _component_of(joint: yourdfpy.Joint, path: Path) -> str:
+def _component_of(joint: Joint, path: Path) -> str:
     axis = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
     prefix = "" if joint.type == "prismatic" else "r"
     for i, letter in enumerate("xyz"):
@@ -188,7 +188,7 @@ def _component_of(joint: yourdfpy.Joint, path: Path) -> str:
                      "pinneck joints must move along or about the parent's X, Y or Z")
 
 
-def _inertia_of(link: yourdfpy.Link, path: Path) -> pin.Inertia:
+def _inertia_of(link: Link, path: Path) -> pin.Inertia:
     inertial = link.inertial
     origin = _se3(inertial.origin)
     check_inertia(path, link.name, float(inertial.mass), np.asarray(inertial.inertia, float))
@@ -215,14 +215,14 @@ def load_model(name_or_path: str | Path = "head_neck", *,
     """
     path = resolve_urdf(name_or_path)
     locked = parse_lock(lock)
-    urdf = read_urdf_file(path)
+    urdf = read_urdf_tree(path)
     massive = {n for n, link in urdf.link_map.items() if link.inertial is not None
                and link.inertial.mass is not None and link.inertial.mass > 0}
     for name, link in urdf.link_map.items():
         if link.inertial is not None and name not in massive:
             check_inertia(path, name, float(link.inertial.mass or 0.0),
                           np.asarray(link.inertial.inertia, float))
-    children: dict[str, list[yourdfpy.Joint]] = {}
+    children: dict[str, list[Joint]] = {}
     has_parent = set()
     for j in urdf.robot.joints:
         children.setdefault(j.parent, []).append(j)

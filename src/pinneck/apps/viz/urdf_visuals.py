@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pinneck.checks.urdf import read_urdf_file
+from pinneck.checks.urdf import read_urdf_tree
 from pinneck.exceptions import ModelError, NotFoundError
 
 #: Colour of visuals without a material (RGBA, 0 to 1).
@@ -158,7 +158,7 @@ def load_visuals(urdf_path: str | Path) -> ModelVisuals:
         folder = path.parent
         available = [p.name for p in folder.iterdir()] if folder.is_dir() else []
         raise NotFoundError(f"file in {folder}", path.name, available)
-    urdf = read_urdf_file(path, scene_graph=True)
+    urdf = read_urdf_tree(path)
     named = {m.name: tuple(float(c) for c in m.color.rgba)
              for m in (urdf.robot.materials or []) if m.color is not None}
     visuals: list[Visual] = []
@@ -176,7 +176,7 @@ def load_visuals(urdf_path: str | Path) -> ModelVisuals:
             inertia[link.name] = (float(link.inertial.mass), rot @ matrix @ rot.T)
         try:
             rest[link.name] = np.asarray(urdf.get_transform(link.name, urdf.base_link), float)
-        except (ValueError, KeyError) as exc:  # trimesh: no path between the frames
+        except (ValueError, KeyError) as exc:  # no path between the frames
             raise ModelError(path, link.name, f"not joined to the root link {urdf.base_link!r} "
                              f"({exc})") from None
     parents = {j.child: j.parent for j in urdf.robot.joints}

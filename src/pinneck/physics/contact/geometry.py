@@ -52,9 +52,9 @@ def head_spheres(urdf_path: str | Path, link: str = "head") -> tuple[Sphere, ...
     Raises:
         ModelError: The link has no collision sphere (contacts need one).
     """
-    from pinneck.checks.urdf import read_urdf_file
+    from pinneck.checks.urdf import read_urdf_tree
 
-    urdf = read_urdf_file(urdf_path)
+    urdf = read_urdf_tree(urdf_path)
     if link not in urdf.link_map:
         raise ModelError(urdf_path, link, "has no such link for the contact shape")
     out = []
