@@ -15,9 +15,12 @@ import multiprocessing as mp
 import os
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pinneck.io.results import Result
+
+if TYPE_CHECKING:  # pragma: no cover
+    from pinneck.apps.drawers import Drawers
 
 #: Figures drawn in the child, the replay and the others here: about equal halves of the
 #: main job's drawing time (pose sequence 1.1 s, joint loads 0.7 s, ... ; replay 1.1 s).
@@ -65,7 +68,7 @@ def _figures(stems: list[str]) -> tuple[list[Path], dict[str, list[list[float]]]
 
 
 def write_outputs(result: Result, *, plots: bool = True, replay: bool = True,
-                  parallel: bool | None = None) -> list[Path]:
+                  parallel: bool | None = None, drawers: Drawers | None = None) -> list[Path]:
     """Write the plots (PNG, as :func:`write_plots`) and the replay of a saved result.
 
     Args:
@@ -74,11 +77,22 @@ def write_outputs(result: Result, *, plots: bool = True, replay: bool = True,
         replay: Write ``replay.html`` (when meshcat is installed).
         parallel: Split the work with a forked child (default: where ``fork`` exists and
             this process may use two cores or more).
+        drawers: Drawing processes started earlier (:mod:`pinneck.apps.drawers`): they draw
+            everything (``parallel`` is not used).
 
     Returns:
         The files written: the figures in :data:`pinneck.apps.viz.plots.FIGURES` order, then the
         replay; the same list as :func:`write_plots` then :func:`write_replay`.
     """
+    if drawers is not None:
+        from pinneck.apps.viz.plots import FIGURES, write_cursors
+
+        stems = list(FIGURES)
+        drawn, cursors, page = drawers.draw(result, stems if plots else [])
+        files = {p.stem: p for p in drawn}
+        if plots:
+            write_cursors(Path(result.directory or ".") / "plots", cursors)
+        return [files[s] for s in stems if s in files] + ([page] if page is not None else [])
     if not plots:
         out = write_replay(result) if replay else None
         return [out] if out is not None else []

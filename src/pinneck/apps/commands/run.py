@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 #: One-line help of the sub-command (``pinneck --help`` lists it without importing
 #: the sub-command's dependencies).
@@ -37,16 +38,22 @@ def _run(args: argparse.Namespace) -> int:
     from pinneck.physics.scenario import load_scenario
 
     check_target("--out", args.out)  # before the run: a bad folder costs no simulation
-    scenario = load_scenario(args.scenario)
-    start = time.perf_counter()
-    result = scenario.run(progress=not args.quiet)
-    wall = time.perf_counter() - start
-    with staged_folder(args.out) as stage:  # renamed to args.out once complete
-        staged = save_result(result, stage)
-        if not (args.no_plots and args.no_replay):
-            from pinneck.apps.postprocess import write_outputs  # plots and replay on two cores
+    drawers = _start_drawers(args)  # they import the plotting stack while this one runs
+    try:
+        scenario = load_scenario(args.scenario)
+        start = time.perf_counter()
+        result = scenario.run(progress=not args.quiet)
+        wall = time.perf_counter() - start
+        with staged_folder(args.out) as stage:  # renamed to args.out once complete
+            staged = save_result(result, stage)
+            if not (args.no_plots and args.no_replay):
+                from pinneck.apps.postprocess import write_outputs  # plots and replay
 
-            staged += write_outputs(result, plots=not args.no_plots, replay=not args.no_replay)
+                staged += write_outputs(result, plots=not args.no_plots,
+                                        replay=not args.no_replay, drawers=drawers)
+    finally:
+        if drawers is not None:
+            drawers.close()
     result.directory = Path(args.out)  # where the staged folder now is
     written = [Path(args.out) / Path(p).relative_to(stage) for p in staged]
     if not args.quiet:
@@ -60,3 +67,12 @@ def _run(args: argparse.Namespace) -> int:
         for path in written:
             print(f"  wrote {path}", file=sys.stdout)
     return 0
+
+
+def _start_drawers(args: argparse.Namespace) -> Any:
+    """The drawing processes of :mod:`pinneck.apps.drawers`, or None (none wanted or possible)."""
+    if args.no_plots and args.no_replay:
+        return None
+    from pinneck.apps.drawers import Drawers, can_fork
+
+    return Drawers(plots=not args.no_plots, replay=not args.no_replay) if can_fork() else None

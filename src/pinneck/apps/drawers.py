@@ -1,0 +1,215 @@
+"""Two drawing processes started with ``pinneck run``, ready when its result is.
+
+The figures and the replay of a run cost about three times the run of the main job, and the
+plotting stack (matplotlib, meshcat, SciPy's spatial and ndimage: 0.6-1 s of imports) does not
+depend on the run at all. :class:`Drawers` forks one process before the scenario is even read;
+it imports the plotting stack while this process imports Pinocchio and runs, then forks a
+sibling that inherits those imports, and goes on to import the replay's. When the result is
+saved, both get it (pickled through a pipe, with the staged folder it was saved to) and each
+draws its share of the figures and the replay: the same files, drawn by the same functions as
+:func:`pinneck.apps.postprocess.write_outputs` draws them (which stays the path without
+``fork`` or without two cores). :meth:`Drawers.draw` returns when both are done; an error in
+either is raised here, and :meth:`Drawers.close` ends them if the run fails first.
+"""
+
+from __future__ import annotations
+
+import copyreg
+import io
+import os
+import pickle
+import sys
+import traceback
+from multiprocessing import connection
+from multiprocessing.connection import Connection
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from pinneck.io.results import Result
+
+#: Rough CPU cost of each output [s] (the main job, issue 14): the shares are balanced on it.
+COST = {"replay": 0.8, "pose_sequence": 0.55, "joint_coordinates": 0.55, "joint_loads": 0.6,
+        "torso_pulse": 0.15, "head_linear_acceleration": 0.11, "head_angular": 0.17,
+        "head_displacement": 0.25, "head_rotation_relative_torso": 0.07}
+
+
+def can_fork() -> bool:
+    """Whether drawing processes can be forked and two cores are there for them."""
+    if not hasattr(os, "fork") or sys.platform == "darwin":
+        return False
+    try:
+        return len(os.sched_getaffinity(0)) >= 2
+    except AttributeError:  # pragma: no cover - not Linux
+        return (os.cpu_count() or 1) >= 2
+
+
+def shares(stems: list[str], replay: bool) -> tuple[list[str], list[str]]:
+    """The outputs of the first process (the replay first) and of the second, by cost."""
+    work = (["replay"] if replay else []) + sorted(stems, key=lambda s: -COST.get(s, 0.3))
+    first: list[str] = []
+    second: list[str] = []
+    load = [0.0, 0.0]
+    for item in work:
+        k = 0 if load[0] <= load[1] else 1
+        (first if k == 0 else second).append(item)
+        load[k] += COST.get(item, 0.3)
+    return first, second
+
+
+def _read_only(mapping: dict[Any, Any]) -> MappingProxyType[Any, Any]:
+    return MappingProxyType(mapping)
+
+
+def _dumps(obj: object) -> bytes:
+    """Pickle ``obj``; the frozen records' read-only mappings as plain dicts made read-only."""
+    buffer = io.BytesIO()
+    pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
+    pickler.dispatch_table = {**copyreg.dispatch_table,  # type: ignore[misc]
+                              MappingProxyType: lambda m: (_read_only, (dict(m),))}
+    pickler.dump(obj)
+    return buffer.getvalue()
+
+
+def _send_error(conn: Connection, exc: BaseException) -> None:
+    try:
+        conn.send(("error", exc))
+    except Exception:  # noqa: BLE001 - an exception that does not pickle
+        conn.send(("error", RuntimeError("".join(traceback.format_exception(exc)))))
+
+
+def _draw(items: list[str], result: Result) -> dict[str, Any]:
+    """Draw ``items`` (figure stems and ``"replay"``) of a saved result; what came out."""
+    from pinneck.apps.postprocess import write_replay
+    from pinneck.apps.viz.plots import render_figures
+    from pinneck.apps.viz.results import load_run
+    from pinneck.apps.viz.subject import load_subject
+
+    out: dict[str, Any] = {"files": [], "cursors": {}, "replay": None}
+    stems = [s for s in items if s != "replay"]
+    if stems:
+        run = load_run(result)
+        files, cursors = render_figures(run, load_subject(run), stems,
+                                        run.directory / "plots", formats=("png",))
+        out["files"], out["cursors"] = files, cursors
+    if "replay" in items:
+        out["replay"] = write_replay(result)
+    return out
+
+
+def _serve(conn: Connection, which: int) -> None:
+    """A drawing process: wait for (result, shares), draw its share, send what it wrote."""
+    try:
+        message = conn.recv()
+    except (EOFError, OSError):  # the run failed or was interrupted: nothing to draw
+        return
+    if message is None:
+        return
+    result, work = pickle.loads(message)
+    try:
+        conn.send(("done", _draw(work[which], result)))
+    except BaseException as exc:  # noqa: BLE001 - every failure goes back to the parent
+        _send_error(conn, exc)
+
+
+def _prepare_plots() -> None:
+    import pinneck.apps.viz.loads  # noqa: F401
+    import pinneck.apps.viz.plots  # noqa: F401 - matplotlib, the figures, SciPy's spatial
+
+
+def _prepare_replay() -> None:
+    try:
+        import meshcat  # noqa: F401
+    except ImportError:
+        return
+    import pinneck.apps.viz.controls  # noqa: F401
+    import pinneck.apps.viz.replay  # noqa: F401
+    import pinneck.apps.viz.scene  # noqa: F401
+    import pinneck.apps.viz.static  # noqa: F401
+    import pinneck.apps.viz.tracking  # noqa: F401
+
+
+class Drawers:
+    """Two forked drawing processes (see the module text).
+
+    Args:
+        plots: Whether figures will be drawn (the plotting stack is imported early).
+        replay: Whether the replay will be written (meshcat's stack is imported early).
+    """
+
+    def __init__(self, *, plots: bool, replay: bool) -> None:
+        self.plots, self.replay = plots, replay
+        here_a, there_a = connection.Pipe()
+        here_b, there_b = connection.Pipe()
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:  # pragma: no cover - the child's coverage is not collected
+            code = 0
+            try:
+                here_a.close()
+                here_b.close()
+                if plots:
+                    _prepare_plots()
+                sys.stdout.flush()
+                sys.stderr.flush()
+                sibling = os.fork()
+                if sibling == 0:
+                    there_a.close()
+                    _serve(there_b, 1)
+                else:
+                    there_b.close()
+                    if replay:
+                        _prepare_replay()
+                    _serve(there_a, 0)
+                    os.waitpid(sibling, 0)
+            except BaseException:  # noqa: BLE001
+                traceback.print_exc()
+                code = 1
+            finally:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
+        self._pid = pid
+        there_a.close()
+        there_b.close()
+        self._conns = [here_a, here_b]
+
+    def draw(self, result: Result, stems: list[str]) -> tuple[list[Path], dict[str, Any],
+                                                                Path | None]:
+        """Send the saved result and draw: (figure files, time axes by stem, replay file)."""
+        work = shares(stems if self.plots else [], self.replay)
+        message = _dumps((result, work))
+        for conn in self._conns:
+            conn.send(message)
+        files: list[Path] = []
+        cursors: dict[str, Any] = {}
+        html = None
+        error: BaseException | None = None
+        for conn in self._conns:
+            try:
+                kind, payload = conn.recv()
+            except (EOFError, OSError):
+                kind, payload = "error", RuntimeError("a drawing process ended unexpectedly")
+            if kind == "error":
+                error = error or payload
+                continue
+            files += payload["files"]
+            cursors.update(payload["cursors"])
+            html = html or payload["replay"]
+        self.close()
+        if error is not None:
+            raise error
+        return files, cursors, html
+
+    def close(self) -> None:
+        """End the processes (they exit when their pipe closes) and reap the first."""
+        for conn in self._conns:
+            conn.close()
+        self._conns = []
+        if self._pid:
+            try:
+                os.waitpid(self._pid, 0)
+            except ChildProcessError:  # pragma: no cover
+                pass
+            self._pid = 0
