@@ -115,8 +115,8 @@ def pose_sequence(run: Run, subject: Subject | None, view: str = "auto") -> Figu
     for k, t in enumerate(times):
         ax = fig.add_subplot(rows, cols, k + 1)
         at = {link: p[k] for link, p in poses.items()}
-        draw(ax, [drawable.polygons(at, chosen)], scale=1e3)
-        ax.collections[-1].set_rasterized(True)  # SVG: vectors for text and outlines only
+        shaded = draw(ax, [drawable.polygons(at, chosen)], scale=1e3)
+        shaded.set_rasterized(True)  # SVG: vectors for text and outlines only
         if ref is not None and skull is not None:
             line = _outline(skull, com, ref[k], chosen) * 1e3
             ax.plot(line[:, 0], line[:, 1], color="0.15", linestyle=(0, (3, 2)), linewidth=1.0,
