@@ -101,10 +101,12 @@ def screen_boxes(parts: list[Part], poses: dict[str, np.ndarray], view: View,
             v = v[v[:, 2] > top - torso]
             pose = np.repeat(pose[:1], n, axis=0)
         v = _hull(v)
-        world = np.einsum("fij,vj->fvi", pose[:, :3, :3], v) + pose[:, None, :3, 3]
-        screen = view.project(world)
-        lo = np.minimum(lo, screen.min(axis=1))
-        hi = np.maximum(hi, screen.max(axis=1))
+        # screen (f, 2, v) = (P R_f) v^T + P t_f, P the view's (right, up) rows: two small
+        # matrix products per frame instead of every vertex in the world
+        axes = np.array([view.right, view.up], dtype=float)
+        screen = np.matmul(axes @ pose[:, :3, :3], v.T) + (pose[:, :3, 3] @ axes.T)[:, :, None]
+        lo = np.minimum(lo, screen.min(axis=2))
+        hi = np.maximum(hi, screen.max(axis=2))
     return lo, hi
 
 
