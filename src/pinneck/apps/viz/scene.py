@@ -15,6 +15,7 @@ from meshcat.animation import Animation
 
 from pinneck.apps.viz.contacts import contact_surfaces
 from pinneck.apps.viz.motion import head_path, link_poses
+from pinneck.apps.viz.pose_tracks import add_pose_track
 from pinneck.apps.viz.results import Run
 from pinneck.apps.viz.urdf_visuals import ModelVisuals, Visual
 
@@ -290,14 +291,14 @@ def build_scene(
         reference = None
         if index == 0 and parts:
             reference = _reference_head(vis, base, placed, parts, poses, times)
-        for i in range(len(times)):
-            with animation.at_frame(vis, i) as at:
-                for link, link_pose in poses.items():
-                    at[f"{base}/{link}"].set_transform(link_pose[i])
-                if reference is not None:
-                    at[f"{base}/reference_head"].set_transform(reference[i])
-                if moving and track is not None and track.followed:
-                    at[ROOT].set_transform(_translation(-track.centres[i]))
+        n = len(times)  # frame i of each object at its pose at times[i]
+        for link, link_pose in poses.items():
+            add_pose_track(animation, vis, f"{base}/{link}", link_pose[:n])
+        if reference is not None:
+            add_pose_track(animation, vis, f"{base}/reference_head", reference[:n])
+        if moving and track is not None and track.followed:
+            add_pose_track(animation, vis, ROOT,
+                           np.array([_translation(-c) for c in track.centres[:n]]))
     scale = head_scale_g([main_loads]) if main_loads is not None else 10.0
     if track is not None:
         # Spare width goes to the right, where the page's legend is; the window sits above the
