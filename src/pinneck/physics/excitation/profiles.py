@@ -13,7 +13,6 @@ from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator, PPoly
 
 from pinneck.analysis.signals import cfc_filter, first_backward_step
 from pinneck.checks.limits import MAX_TORSO_ACC_M_S2
@@ -25,10 +24,11 @@ from pinneck.checks.physical import (
     table_arrays,
 )
 from pinneck.exceptions import InputError
+from pinneck.physics.excitation.ppoly import PPoly, pchip
 
 
 class FastPoly:
-    """Scalar evaluation of a scipy ``PPoly`` in plain Python (about 20x faster per call).
+    """Scalar evaluation of a ``PPoly`` in plain Python (about 20x faster per call).
 
     scipy's vectorised evaluation costs some 10 µs per call, which dominates a right-hand
     side evaluated one time at a time; this keeps the same piecewise polynomial.
@@ -274,7 +274,7 @@ def acceleration_table(time_s: np.ndarray, acc_m_s2: np.ndarray, *, source: str 
         except InputError as exc:
             raise InputError(source, f"{key}.cfc", cfc, exc.allowed) from None
     check_table_magnitude(source, key, a, MAX_TORSO_ACC_M_S2, "m/s²", "200 g at the torso")
-    poly = PchipInterpolator(t, a)  # a PPoly: exact antiderivatives
+    poly = pchip(t, a)  # a PPoly: exact antiderivatives
     description = {"kind": "table", "samples": int(t.size), "t_first_s": t[0],
                    "t_last_s": t[-1], "interpolation": "pchip",
                    "peak_abs_m_s2": float(np.abs(a).max())}

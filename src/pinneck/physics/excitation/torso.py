@@ -11,11 +11,11 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from pinneck.checks.limits import MAX_TORSO_ANGLE_RAD
 from pinneck.checks.physical import check_driven_point, check_table_magnitude, table_arrays
 from pinneck.exceptions import InputError
+from pinneck.physics.excitation.ppoly import natural_spline
 from pinneck.physics.excitation.profiles import FastPoly, Profile, ZeroProfile, check_table
 
 
@@ -33,7 +33,7 @@ class AngleProfile:
             raise InputError(source, key, None, "angles (angle_rad) for the given times")
         t, th = check_table(time_s, angle_rad, source=source, key=key)
         check_table_magnitude(source, key, th, MAX_TORSO_ANGLE_RAD, "rad", "half a turn")
-        spline = CubicSpline(t, th, bc_type="natural")
+        spline = natural_spline(t, th)  # scipy.interpolate.CubicSpline(bc_type="natural")
         self._spline = FastPoly(spline)
         self._d1 = FastPoly(spline.derivative(1))
         self._d2 = FastPoly(spline.derivative(2))
