@@ -28,10 +28,11 @@ from typing import Any
 
 from pinneck.io.results import Result
 
-#: Rough CPU cost of each output [s] (the main job, issue 14): the shares are balanced on it.
-COST = {"replay": 0.8, "pose_sequence": 0.55, "joint_coordinates": 0.55, "joint_loads": 0.6,
-        "torso_pulse": 0.15, "head_linear_acceleration": 0.11, "head_angular": 0.17,
-        "head_displacement": 0.25, "head_rotation_relative_torso": 0.07}
+#: CPU cost of each output [s] (the main job, ``benchmarks/bench_run.py --phases``; the
+#: replay with its meshcat imports): the two shares are balanced on it.
+COST = {"replay": 0.45, "pose_sequence": 0.5, "joint_coordinates": 0.48, "joint_loads": 0.57,
+        "torso_pulse": 0.14, "head_linear_acceleration": 0.11, "head_angular": 0.17,
+        "head_displacement": 0.18, "head_rotation_relative_torso": 0.07}
 
 
 def can_fork() -> bool:
@@ -81,11 +82,11 @@ def _send_error(conn: Connection, exc: BaseException) -> None:
 def _draw(items: list[str], result: Result) -> dict[str, Any]:
     """Draw ``items`` (figure stems and ``"replay"``) of a saved result; what came out."""
     from pinneck.apps.postprocess import write_replay
-    from pinneck.apps.viz.plots import render_figures
+    from pinneck.apps.viz.plots import FIGURES, render_figures
     from pinneck.apps.viz.results import load_run
     from pinneck.apps.viz.subject import load_subject
 
-    out: dict[str, Any] = {"files": [], "cursors": {}, "replay": None}
+    out: dict[str, Any] = {"files": [], "cursors": {}, "replay": None, "order": list(FIGURES)}
     stems = [s for s in items if s != "replay"]
     if stems:
         run = load_run(result)
@@ -105,8 +106,11 @@ def _serve(conn: Connection, which: int) -> None:
         return
     if message is None:
         return
-    result, work = pickle.loads(message)
+    result, plots, replay = pickle.loads(message)
     try:
+        from pinneck.apps.viz.plots import FIGURES
+
+        work = shares(list(FIGURES) if plots else [], replay)
         conn.send(("done", _draw(work[which], result)))
     except BaseException as exc:  # noqa: BLE001 - every failure goes back to the parent
         _send_error(conn, exc)
@@ -175,15 +179,20 @@ class Drawers:
         there_b.close()
         self._conns = [here_a, here_b]
 
-    def draw(self, result: Result, stems: list[str]) -> tuple[list[Path], dict[str, Any],
-                                                                Path | None]:
-        """Send the saved result and draw: (figure files, time axes by stem, replay file)."""
-        work = shares(stems if self.plots else [], self.replay)
-        message = _dumps((result, work))
+    def draw(self, result: Result) -> tuple[list[Path], dict[str, Any], Path | None,
+                                            list[str]]:
+        """Send the saved result and draw.
+
+        Returns:
+            The figure files, the time axes by figure stem, the replay file (or None) and the
+            figure stems in report order (:data:`pinneck.apps.viz.plots.FIGURES`).
+        """
+        message = _dumps((result, self.plots, self.replay))
         for conn in self._conns:
             conn.send(message)
         files: list[Path] = []
         cursors: dict[str, Any] = {}
+        order: list[str] = []
         html = None
         error: BaseException | None = None
         for conn in self._conns:
@@ -196,11 +205,12 @@ class Drawers:
                 continue
             files += payload["files"]
             cursors.update(payload["cursors"])
+            order = payload["order"]
             html = html or payload["replay"]
         self.close()
         if error is not None:
             raise error
-        return files, cursors, html
+        return files, cursors, html, order
 
     def close(self) -> None:
         """End the processes (they exit when their pipe closes) and reap the first."""

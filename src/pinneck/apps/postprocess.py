@@ -84,14 +84,13 @@ def write_outputs(result: Result, *, plots: bool = True, replay: bool = True,
         The files written: the figures in :data:`pinneck.apps.viz.plots.FIGURES` order, then the
         replay; the same list as :func:`write_plots` then :func:`write_replay`.
     """
-    if drawers is not None:
-        from pinneck.apps.viz.plots import FIGURES, write_cursors
+    if drawers is not None:  # (this process imports no plotting module)
+        from pinneck.apps.viz.cursors import write_time_axes
 
-        stems = list(FIGURES)
-        drawn, cursors, page = drawers.draw(result, stems if plots else [])
+        drawn, cursors, page, stems = drawers.draw(result)
         files = {p.stem: p for p in drawn}
         if plots:
-            write_cursors(Path(result.directory or ".") / "plots", cursors)
+            write_time_axes(Path(result.directory or ".") / "plots", cursors, stems)
         return [files[s] for s in stems if s in files] + ([page] if page is not None else [])
     if not plots:
         out = write_replay(result) if replay else None

@@ -12,7 +12,6 @@ available (see :mod:`pinneck.apps.viz.subject`).
 from __future__ import annotations
 
 import io
-import json
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -22,6 +21,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from pinneck.apps.viz.cursors import CURSOR_FILE as CURSOR_FILE  # (re-exported)
+from pinneck.apps.viz.cursors import write_time_axes
 from pinneck.apps.viz.poses import pose_sequence
 from pinneck.apps.viz.results import Run, load_run
 from pinneck.apps.viz.subject import Subject, load_subject, world_is_sled
@@ -322,13 +323,7 @@ def render_figures(run: Run, subject: Subject | None, stems: list[str], target: 
 
 def write_cursors(target: Path, cursors: dict[str, list[list[float]]]) -> Path:
     """Write :data:`CURSOR_FILE` (the figures' time axes, in :data:`FIGURES` order)."""
-    ordered = {stem: cursors[stem] for stem in FIGURES if stem in cursors}
-    return atomic_write_bytes(target / CURSOR_FILE, json.dumps(ordered).encode("utf-8"),
-                              parents=True)
-
-
-#: Where the time axes of each figure are (read by the report's cursor).
-CURSOR_FILE = "time_axes.json"
+    return write_time_axes(target, cursors, FIGURES)
 
 
 def time_axes(fig: Figure) -> list[list[float]]:
