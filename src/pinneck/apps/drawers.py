@@ -1,15 +1,16 @@
 """Two drawing processes started with ``pinneck run``, ready when its result is.
 
 The figures and the replay of a run cost about three times the run of the main job, and the
-plotting stack (matplotlib, meshcat, SciPy's spatial and ndimage: 0.6-1 s of imports) does not
-depend on the run at all. :class:`Drawers` forks one process before the scenario is even read;
-it imports the plotting stack while this process imports Pinocchio and runs, then forks a
-sibling that inherits those imports, and goes on to import the replay's. When the result is
-saved, both get it (pickled through a pipe, with the staged folder it was saved to) and each
-draws its share of the figures and the replay: the same files, drawn by the same functions as
-:func:`pinneck.apps.postprocess.write_outputs` draws them (which stays the path without
-``fork`` or without two cores). :meth:`Drawers.draw` returns when both are done; an error in
-either is raised here, and :meth:`Drawers.close` ends them if the run fails first.
+plotting stack (the plotting library, meshcat, SciPy's spatial and ndimage: 0.6-1 s of
+imports) does not depend on the run at all. :class:`Drawers` forks one process before the
+scenario is even read; it imports the plotting stack while this process imports Pinocchio and
+runs, then forks a sibling that inherits those imports, and goes on to import the replay's.
+When the result is saved, both get it (pickled through a pipe, with the staged folder it was
+saved to) and each draws its share of the figures and the replay: the same files, drawn by
+the same functions as :func:`pinneck.apps.postprocess.write_outputs` draws them (which stays
+the path without ``fork`` or without two cores). :meth:`Drawers.draw` returns when both are
+done; an error in either is raised here, and :meth:`Drawers.close` ends them if the run fails
+first.
 """
 
 from __future__ import annotations
@@ -72,11 +73,41 @@ def _dumps(obj: object) -> bytes:
     return buffer.getvalue()
 
 
+def _rebuild(cls: type[BaseException], args: tuple, state: dict[str, Any]) -> BaseException:
+    """An exception of class ``cls`` with its message ``args`` and attributes (unpickling)."""
+    exc = cls.__new__(cls)
+    BaseException.__init__(exc, *args)
+    exc.__dict__.update(state)
+    return exc
+
+
+class _ErrorPickler(pickle.Pickler):
+    """Pickles exceptions by class, message and attributes (see :func:`_rebuild`)."""
+
+    def reducer_override(self, obj: Any) -> Any:
+        """Exceptions by :func:`_rebuild`; everything else as usual."""
+        if isinstance(obj, BaseException):
+            return _rebuild, (type(obj), obj.args, dict(vars(obj)))
+        return NotImplemented
+
+
 def _send_error(conn: Connection, exc: BaseException) -> None:
+    """Send an exception back: its class, message and attributes.
+
+    pinneck's errors take other arguments than their message, so the default pickling cannot
+    rebuild them.
+    """
+    from pinneck.exceptions import PinneckError
+
+    if not isinstance(exc, PinneckError):  # a bug: its traceback is only here
+        traceback.print_exc()
+    buffer = io.BytesIO()
     try:
-        conn.send(("error", exc))
-    except Exception:  # noqa: BLE001 - an exception that does not pickle
-        conn.send(("error", RuntimeError("".join(traceback.format_exception(exc)))))
+        _ErrorPickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(exc)
+        conn.send(("error", buffer.getvalue()))
+    except Exception:  # noqa: BLE001 - attributes that do not pickle
+        conn.send(("error", pickle.dumps(RuntimeError(
+            "".join(traceback.format_exception_only(type(exc), exc)).strip()))))
 
 
 def _draw(items: list[str], result: Result) -> dict[str, Any]:
@@ -118,7 +149,7 @@ def _serve(conn: Connection, which: int) -> None:
 
 def _prepare_plots() -> None:
     import pinneck.apps.viz.loads  # noqa: F401
-    import pinneck.apps.viz.plots  # noqa: F401 - matplotlib, the figures, SciPy's spatial
+    import pinneck.apps.viz.plots  # noqa: F401 - the figures and their libraries
 
 
 def _prepare_replay() -> None:
@@ -199,9 +230,10 @@ class Drawers:
             try:
                 kind, payload = conn.recv()
             except (EOFError, OSError):
-                kind, payload = "error", RuntimeError("a drawing process ended unexpectedly")
+                error = error or RuntimeError("a drawing process ended unexpectedly")
+                continue
             if kind == "error":
-                error = error or payload
+                error = error or pickle.loads(payload)
                 continue
             files += payload["files"]
             cursors.update(payload["cursors"])
