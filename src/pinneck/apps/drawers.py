@@ -19,6 +19,7 @@ import copyreg
 import io
 import os
 import pickle
+import signal
 import sys
 import traceback
 from multiprocessing import connection
@@ -206,6 +207,7 @@ class Drawers:
                 sys.stderr.flush()
                 os._exit(code)
         self._pid = pid
+        self._drawn = False
         there_a.close()
         there_b.close()
         self._conns = [here_a, here_b]
@@ -219,6 +221,7 @@ class Drawers:
             figure stems in report order (:data:`pinneck.apps.viz.plots.FIGURES`).
         """
         message = _dumps((result, self.plots, self.replay))
+        self._drawn = True
         for conn in self._conns:
             conn.send(message)
         files: list[Path] = []
@@ -245,10 +248,21 @@ class Drawers:
         return files, cursors, html, order
 
     def close(self) -> None:
-        """End the processes (they exit when their pipe closes) and reap the first."""
+        """End the processes and reap the first.
+
+        After :meth:`draw` they have exited or are exiting; before it (the run failed) the
+        first is stopped at once, in the middle of its imports, and its sibling, if forked,
+        exits when its pipe closes.
+        """
+        unused = bool(self._conns) and not self._drawn
         for conn in self._conns:
             conn.close()
         self._conns = []
+        if self._pid and unused:
+            try:
+                os.kill(self._pid, signal.SIGTERM)
+            except ProcessLookupError:  # pragma: no cover - it had exited
+                pass
         if self._pid:
             try:
                 os.waitpid(self._pid, 0)
