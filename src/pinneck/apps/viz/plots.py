@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.ticker import ScalarFormatter
 
 from pinneck.apps.viz.cursors import CURSOR_FILE as CURSOR_FILE  # (re-exported)
 from pinneck.apps.viz.cursors import write_time_axes
@@ -37,6 +38,9 @@ if TYPE_CHECKING:
 AXIS_COLORS = {"x": "C0", "y": "C1", "z": "C2", "rx": "C0", "ry": "C1", "rz": "C2"}
 SUBJECT_STYLE: dict[str, Any] = {"color": "0.35", "linestyle": "--", "linewidth": 1.2}
 FORMATS = ("png", "svg")
+#: zlib level of the PNG files: the same pixels as the default 6 in a third less time (the
+#: files 5-13 % larger).
+PNG_COMPRESSION = 3
 
 
 def _style(ax: Axes, title: str, ylabel: str,
@@ -110,7 +114,32 @@ def _one_panel(run: Run, name: str, quantity: str, height: float
 
 def _titled(fig: Figure, run: Run, what: str) -> Figure:
     fig.suptitle(f"{run.title}: {what}")
+    for ax in fig.axes:
+        _pin_title(ax)
     return fig
+
+
+def _pin_title(ax: Axes) -> None:
+    """Keep the title at the top of its axes, where matplotlib would leave it, untested.
+
+    On every draw matplotlib measures the tick labels of the axes and of its secondary axes
+    to lift the title above anything in its way: x ticks on top, or the y axis' offset text
+    (``1e-5``, ``+1.2e3``); that measuring is a fifth of a figure's drawing time. Where neither
+    is there (all of the main job's axes but the g axes) the title stays at y = 1, so it is
+    put there once. The axes must hold their data (the offset text depends on the limits).
+    """
+    if not ax.get_title() or ax.child_axes:
+        return
+    if ax.xaxis.get_ticks_position() in ("top", "unknown") or \
+            ax.xaxis.get_label_position() == "top":
+        return
+    formatter = ax.yaxis.get_major_formatter()
+    if not isinstance(formatter, ScalarFormatter):
+        return
+    formatter.set_locs(list(ax.yaxis.get_majorticklocs()))  # what the draw does first
+    if formatter.get_offset():
+        return
+    ax.set_title(ax.get_title(), fontsize=ax.title.get_fontsize(), y=1.0)
 
 
 def torso_pulse(run: Run, subject: Subject | None) -> Figure | None:
@@ -312,8 +341,10 @@ def render_figures(run: Run, subject: Subject | None, stems: list[str], target: 
             continue
         for fmt in formats:
             buffer = io.BytesIO()
+            extra: dict[str, Any] = ({"pil_kwargs": {"compress_level": PNG_COMPRESSION}}
+                                     if fmt == "png" else {})
             fig.savefig(buffer, format=fmt, dpi=dpi, metadata={"Date": None} if fmt == "svg"
-                        else None)
+                        else None, **extra)
             written.append(atomic_write_bytes(target / f"{stem}.{fmt}", buffer.getvalue(),
                                               parents=True))
         if stem != "pose_sequence":
