@@ -46,3 +46,15 @@ def test_cfc_filter_does_not_import_scipy_signal() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_cumulative_trapezoid_same_bits_as_scipy() -> None:
+    """The injury criteria's running integral equals scipy.integrate's (initial 0) exactly."""
+    from scipy.integrate import cumulative_trapezoid as theirs
+
+    from pinneck.analysis.signals import cumulative_trapezoid
+
+    rng = np.random.default_rng(5)
+    t = np.cumsum(rng.uniform(1e-5, 2e-4, 3001))
+    a = rng.normal(size=t.size).cumsum()
+    assert np.array_equal(cumulative_trapezoid(a, t), theirs(a, t, initial=0.0))

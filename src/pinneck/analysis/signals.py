@@ -328,6 +328,18 @@ def _filtfilt_padded(
     return y[pad : y.size - pad] if pad > 0 else y
 
 
+def cumulative_trapezoid(y: ArrayLike, x: ArrayLike) -> NDArray[np.float64]:
+    """Running trapezoid integral of 1-D samples y(x) from x[0], zero at the first sample.
+
+    ``scipy.integrate.cumulative_trapezoid(y, x, initial=0.0)`` with the same operations (the
+    same bits; ``tests/test_iir.py``), without importing ``scipy.integrate`` (0.25 s).
+    """
+    values = np.asarray(y)
+    steps = np.diff(np.asarray(x))
+    running = np.cumsum(steps * (values[1:] + values[:-1]) / 2.0)
+    return np.concatenate((np.zeros(1, dtype=running.dtype), running))
+
+
 def _as_float_array(values: ArrayLike | Sequence[float], name: str) -> NDArray[np.float64]:
     """Convert to a float64 array, turning conversion failures into :class:`InputError`."""
     try:

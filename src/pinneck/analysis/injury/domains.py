@@ -23,9 +23,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.integrate import cumulative_trapezoid
 
-from pinneck.analysis.signals import check_signal, check_time
+from pinneck.analysis.signals import check_signal, check_time, cumulative_trapezoid
 from pinneck.exceptions import InputError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -113,7 +112,7 @@ def pulse_direction(time_s: ArrayLike, acc_x: ArrayLike, acc_y: ArrayLike, acc_z
     t = check_time(time_s)
     changes = []
     for name, acc in (("acc_x", acc_x), ("acc_y", acc_y), ("acc_z", acc_z)):
-        dv = cumulative_trapezoid(check_signal(acc, t.size, name=name), t, initial=0.0)
+        dv = cumulative_trapezoid(check_signal(acc, t.size, name=name), t)
         changes.append(float(dv[int(np.argmax(np.abs(dv)))]))
     axis = int(np.argmax(np.abs(changes)))
     if abs(changes[axis]) < MIN_DELTA_V:

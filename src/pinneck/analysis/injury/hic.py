@@ -19,9 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import cumulative_trapezoid
 
-from pinneck.analysis.signals import check_signal, check_time, resultant
+from pinneck.analysis.signals import check_signal, check_time, cumulative_trapezoid, resultant
 from pinneck.exceptions import InputError
 from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
@@ -95,7 +94,7 @@ def hic(
             f"a window of at least one sample period ({step!r} s)",
         )
     a = _resultant_g(acceleration_g, t.size, units)
-    velocity = cumulative_trapezoid(a, t, initial=0.0)  # [g·s]
+    velocity = cumulative_trapezoid(a, t)  # [g·s]
     best, best_i, best_j = 0.0, 0, 1
     limit = float(max_window_s) + 1e-6 * step  # tolerate rounding of the sample times
     for lag in range(1, t.size):

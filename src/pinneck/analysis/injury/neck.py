@@ -16,9 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import cumulative_trapezoid
 
-from pinneck.analysis.signals import check_signal, check_time
+from pinneck.analysis.signals import check_signal, check_time, cumulative_trapezoid
 from pinneck.exceptions import InputError
 
 #: FMVSS 208 limit on each of the four Nij modes [-] (49 CFR 571.208 S6.6(a)).
@@ -270,7 +269,7 @@ def nic(
              - check_signal(oc_acc_x, t.size, name="oc_acc_x"))
     if (t1_vel_x is None) != (oc_vel_x is None):
         raise InputError("t1_vel_x/oc_vel_x", None, "only one given", "both velocities or neither")
-    v_rel = (cumulative_trapezoid(a_rel, t, initial=0.0) if t1_vel_x is None or oc_vel_x is None
+    v_rel = (cumulative_trapezoid(a_rel, t) if t1_vel_x is None or oc_vel_x is None
              else check_signal(t1_vel_x, t.size, name="t1_vel_x")
              - check_signal(oc_vel_x, t.size, name="oc_vel_x"))
     for name, value in (("window_s", window_s), ("onset_speed", onset_speed)):
