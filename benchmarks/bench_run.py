@@ -7,8 +7,10 @@ extracted with ``git archive`` and run from there with the installed compiled co
 command a fresh process, the trees interleaved, best of ``--repeat`` (wall, and the CPU of the
 process and all its children):
 
-1. the main job as shipped and with ``method = "CORE"`` (the compiled core), all outputs;
-2. the same with ``--no-plots --no-replay`` (the run and its data files);
+1. the main job as this tree ships it, with ``method = "CORE"`` (the compiled core) and with
+   ``method = "BDF"`` (SciPy's integrator on the Python twin), all outputs (the scenario file
+   is this tree's for both trees);
+2. ``method = "CORE"`` with ``--no-plots --no-replay`` (the run and its data files);
 3. with ``--phases``: where this tree's CPU goes, one phase after the other in one process
    (imports, scenario, run, files, each figure, the replay), the table of docs/benchmarks.md.
 
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import tempfile
 import time
@@ -73,13 +76,25 @@ def _load() -> str:
     return f"{os.getloadavg()[0]:.1f}"
 
 
+def _variant(tmp: Path, method: str) -> Path:
+    """The main job with ``method`` (next to nothing else changed)."""
+    text = re.sub(r'^method = "\w+"', f'method = "{method}"', NBDL.read_text(), flags=re.M)
+    path = tmp / f"nbdl_15g_frontal_{method.lower()}.toml"
+    path.write_text(text)
+    return path
+
+
 def commands(trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> list[tuple]:
     """Best wall and CPU of each command of each tree, interleaved."""
-    core = tmp / "nbdl_15g_frontal_core.toml"
-    core.write_text(NBDL.read_text().replace('method = "BDF"', 'method = "CORE"'))
-    cases = [("main job as shipped, all outputs", NBDL, []),
-             ('main job, method = "CORE", all outputs', core, []),
+    shipped = re.search(r'^method = "(\w+)"', NBDL.read_text(), flags=re.M)
+    core, bdf = _variant(tmp, "CORE"), _variant(tmp, "BDF")
+    cases = [(f"examples/nbdl_15g_frontal.toml ({shipped[1] if shipped else '?'}), all "
+              "outputs", NBDL, []),
+             ('the same with method = "CORE", all outputs', core, []),
+             ('the same with method = "BDF" (scipy), all outputs', bdf, []),
              ('method = "CORE", --no-plots --no-replay', core, ["--no-plots", "--no-replay"])]
+    if shipped and shipped[1] == "CORE":
+        del cases[1]
     rows = []
     for label, scenario, extra in cases:
         cli = [sys.executable, "-m", "pinneck.apps.cli", "run", str(scenario), "-q"]
@@ -101,8 +116,7 @@ def commands(trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> list[t
 
 def phases(tmp: Path, repeat: int) -> None:
     """This tree's CPU per phase, one after the other in one process (best of ``repeat``)."""
-    core = tmp / "nbdl_15g_frontal_core.toml"
-    core.write_text(NBDL.read_text().replace('method = "BDF"', 'method = "CORE"'))
+    core = _variant(tmp, "CORE")
     script = tmp / "phases.py"
     script.write_text(PHASES)
     best: dict[str, float] = {}
