@@ -35,11 +35,12 @@ def _run(args: argparse.Namespace) -> int:
     from pinneck.io.results import save_result
     from pinneck.io.staging import check_target, staged_folder
     from pinneck.occupant.seed_tables import STANDARD_GRAVITY
-    from pinneck.physics.scenario import load_scenario
 
     check_target("--out", args.out)  # before the run: a bad folder costs no simulation
     drawers = _start_drawers(args)  # they import the plotting stack while this one runs
     try:
+        from pinneck.physics.scenario import load_scenario  # Pinocchio: after the fork
+
         scenario = load_scenario(args.scenario)
         start = time.perf_counter()
         result = scenario.run(progress=not args.quiet)
