@@ -30,11 +30,12 @@ from typing import Any
 
 from pinneck.io.results import Result
 
-#: CPU cost of each output [s] (the main job, ``benchmarks/bench_run.py --phases``; the
-#: replay's imports come before the result): the two shares are balanced on it.
-COST = {"replay": 0.2, "pose_sequence": 0.46, "joint_coordinates": 0.49, "joint_loads": 0.51,
-        "torso_pulse": 0.14, "head_linear_acceleration": 0.10, "head_angular": 0.16,
-        "head_displacement": 0.17, "head_rotation_relative_torso": 0.07}
+#: CPU cost of each output [s] (the main job, ``benchmarks/bench_run.py --phases`` and the
+#: drawing processes' own clocks): the two shares are balanced on it. The replay's includes
+#: its imports (0.3 s), which the first process makes before it can draw.
+COST = {"replay": 0.65, "pose_sequence": 0.41, "joint_coordinates": 0.57, "joint_loads": 0.51,
+        "torso_pulse": 0.15, "head_linear_acceleration": 0.11, "head_angular": 0.17,
+        "head_displacement": 0.18, "head_rotation_relative_torso": 0.07}
 
 
 def can_fork() -> bool:
