@@ -30,12 +30,12 @@ from typing import Any
 
 from pinneck.io.results import Result
 
-#: CPU cost of each output [s] (the main job, ``benchmarks/bench_run.py --phases`` and the
-#: drawing processes' own clocks): the two shares are balanced on it. The replay's includes
-#: its imports (0.3 s), which the first process makes before it can draw.
-COST = {"replay": 0.65, "pose_sequence": 0.41, "joint_coordinates": 0.57, "joint_loads": 0.51,
-        "torso_pulse": 0.15, "head_linear_acceleration": 0.11, "head_angular": 0.17,
-        "head_displacement": 0.18, "head_rotation_relative_torso": 0.07}
+#: CPU cost of each output [s] (the main job: ``benchmarks/bench_run.py --phases`` and the
+#: drawing processes' own clocks, at load 4-5): the two shares are balanced on it. The
+#: replay's includes its imports (0.3 s), which the first process makes before it can draw.
+COST = {"replay": 0.65, "pose_sequence": 0.45, "joint_coordinates": 0.65, "joint_loads": 0.6,
+        "torso_pulse": 0.15, "head_linear_acceleration": 0.12, "head_angular": 0.2,
+        "head_displacement": 0.2, "head_rotation_relative_torso": 0.08}
 
 
 def can_fork() -> bool:
@@ -49,16 +49,22 @@ def can_fork() -> bool:
 
 
 def shares(stems: list[str], replay: bool) -> tuple[list[str], list[str]]:
-    """The outputs of the first process (the replay first) and of the second, by cost."""
-    work = (["replay"] if replay else []) + sorted(stems, key=lambda s: -COST.get(s, 0.3))
-    first: list[str] = []
-    second: list[str] = []
-    load = [0.0, 0.0]
-    for item in work:
-        k = 0 if load[0] <= load[1] else 1
-        (first if k == 0 else second).append(item)
-        load[k] += COST.get(item, 0.3)
-    return first, second
+    """The outputs of the first process (the replay first) and of the second.
+
+    The split of the figures (in ``stems`` order within each share) whose larger share costs
+    least (:data:`COST`; every split is tried: a few hundred at most).
+    """
+    cost = [COST.get(s, 0.3) for s in stems]
+    base = COST["replay"] if replay else 0.0
+    best, best_mask = float("inf"), 0
+    for mask in range(1 << len(stems)):
+        first = base + sum(c for k, c in enumerate(cost) if mask >> k & 1)
+        worst = max(first, sum(cost) + base - first)
+        if worst < best - 1e-12:
+            best, best_mask = worst, mask
+    first_share = [s for k, s in enumerate(stems) if best_mask >> k & 1]
+    second_share = [s for k, s in enumerate(stems) if not best_mask >> k & 1]
+    return (["replay"] if replay else []) + first_share, second_share
 
 
 def _read_only(mapping: dict[Any, Any]) -> MappingProxyType[Any, Any]:
