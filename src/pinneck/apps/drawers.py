@@ -36,6 +36,10 @@ from pinneck.io.results import Result
 COST = {"replay": 0.65, "pose_sequence": 0.45, "joint_coordinates": 0.65, "joint_loads": 0.6,
         "torso_pulse": 0.15, "head_linear_acceleration": 0.12, "head_angular": 0.2,
         "head_displacement": 0.2, "head_rotation_relative_torso": 0.08}
+#: Drawn by the first process (with the replay): they need SciPy's spatial module.
+FIRST = ("pose_sequence",)
+#: CPU of importing SciPy's spatial module [s] (the first process's only).
+SPATIAL_IMPORT = 0.2
 
 
 def can_fork() -> bool:
@@ -49,22 +53,26 @@ def can_fork() -> bool:
 
 
 def shares(stems: list[str], replay: bool) -> tuple[list[str], list[str]]:
-    """The outputs of the first process (the replay first) and of the second.
+    """The outputs of the first process and of the second.
 
-    The split of the figures (in ``stems`` order within each share) whose larger share costs
-    least (:data:`COST`; every split is tried: a few hundred at most).
+    The first draws the replay and the pose sequence (the outputs that need SciPy's spatial
+    module and the replay's stack, which only it imports) and the figures of the split of the
+    others (in ``stems`` order within each share) whose larger share costs least
+    (:data:`COST`; every split is tried: a hundred at most).
     """
-    cost = [COST.get(s, 0.3) for s in stems]
-    base = COST["replay"] if replay else 0.0
+    pinned = (["replay"] if replay else []) + [s for s in stems if s in FIRST]
+    rest = [s for s in stems if s not in FIRST]
+    cost = [COST.get(s, 0.3) for s in rest]
+    base = sum(COST[s] for s in pinned) + (SPATIAL_IMPORT if pinned else 0.0)
     best, best_mask = float("inf"), 0
-    for mask in range(1 << len(stems)):
+    for mask in range(1 << len(rest)):
         first = base + sum(c for k, c in enumerate(cost) if mask >> k & 1)
         worst = max(first, sum(cost) + base - first)
         if worst < best - 1e-12:
             best, best_mask = worst, mask
-    first_share = [s for k, s in enumerate(stems) if best_mask >> k & 1]
-    second_share = [s for k, s in enumerate(stems) if not best_mask >> k & 1]
-    return (["replay"] if replay else []) + first_share, second_share
+    first_share = [s for k, s in enumerate(rest) if best_mask >> k & 1]
+    second_share = [s for k, s in enumerate(rest) if not best_mask >> k & 1]
+    return pinned + first_share, second_share
 
 
 def _read_only(mapping: dict[Any, Any]) -> MappingProxyType[Any, Any]:
@@ -156,11 +164,16 @@ def _serve(conn: Connection, which: int) -> None:
 
 
 def _prepare_plots() -> None:
-    import pinneck.apps.viz.loads  # noqa: F401
     import pinneck.apps.viz.plots  # noqa: F401 - the figures and their libraries
 
 
-def _prepare_replay() -> None:
+def _prepare_first(replay: bool) -> None:
+    """What the first process's share needs beyond the figures: SciPy's spatial, meshcat."""
+    import scipy.spatial  # noqa: F401 - the pose sequence's and the replay's framing
+
+    import pinneck.apps.viz.loads  # noqa: F401
+    if not replay:
+        return
     try:
         import meshcat  # noqa: F401
     except ImportError:
@@ -202,8 +215,7 @@ class Drawers:
                     _serve(there_b, 1)
                 else:
                     there_b.close()
-                    if replay:
-                        _prepare_replay()
+                    _prepare_first(replay)
                     _serve(there_a, 0)
                     os.waitpid(sibling, 0)
             except BaseException:  # noqa: BLE001

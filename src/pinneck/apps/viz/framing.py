@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from pinneck.apps.viz.anatomy import Part
 from pinneck.apps.viz.render2d import FRONTAL, SAGITTAL, VIEWS, View
@@ -74,6 +73,8 @@ class Frame:
 
 def _hull(vertices: np.ndarray) -> np.ndarray:
     """The vertices on the convex hull (the only ones that can bound a projection) [m]."""
+    from scipy.spatial import ConvexHull, QhullError  # (0.2 s to import, on first use)
+
     try:
         return vertices[ConvexHull(vertices).vertices]
     except (QhullError, ValueError):  # flat or too few points: keep them all

@@ -11,7 +11,6 @@ rigidly, as in the rest pose; a link with no such ancestor stays at its rest pos
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from pinneck.apps.viz.results import Run
 from pinneck.apps.viz.urdf_visuals import ModelVisuals
@@ -52,6 +51,8 @@ def _interp(t: np.ndarray, times: np.ndarray, values: np.ndarray) -> np.ndarray:
 def _body_poses(run: Run, body: str, t: np.ndarray, com: np.ndarray, r0: np.ndarray) -> np.ndarray:
     pos = _interp(t, run.time, run.vector(body, "pos"))  # type: ignore[arg-type]
     rotvec = _interp(t, run.time, run.vector(body, "rot"))  # type: ignore[arg-type]
+    from scipy.spatial.transform import Rotation  # (SciPy's spatial: 0.2 s, on first use)
+
     rot = Rotation.from_rotvec(rotvec).as_matrix() @ r0
     poses = np.tile(np.eye(4), (len(t), 1, 1))
     poses[:, :3, :3] = rot

@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
-from scipy.spatial import ConvexHull
-from scipy.spatial.transform import Rotation
 
 from pinneck.apps.viz.anatomy import Part, anatomy
 from pinneck.apps.viz.framing import choose_view, event_frame
@@ -68,6 +66,8 @@ def reference_poses(subject: Subject | None, times: np.ndarray,
         return None
     angle = np.radians(np.interp(times, subject.time, ry))
     poses = np.tile(np.eye(4), (len(times), 1, 1))
+    from scipy.spatial.transform import Rotation  # (0.2 s to import, on first use)
+
     poses[:, :3, :3] = Rotation.from_rotvec(np.outer(angle, [0.0, 1.0, 0.0])).as_matrix()
     poses[:, :3, 3] = head_centres
     return poses
@@ -77,6 +77,8 @@ def _outline(part: Part, com: np.ndarray, pose: np.ndarray, view: View) -> np.nd
     """Closed outline (k, 2) [m] of a part turned about ``com`` and put at ``pose``."""
     v = (part.mesh.vertices - com) @ pose[:3, :3].T + pose[:3, 3]
     screen = view.project(v)
+    from scipy.spatial import ConvexHull
+
     hull = ConvexHull(screen)
     return screen[np.r_[hull.vertices, hull.vertices[0]]]
 
