@@ -380,6 +380,43 @@ def test_channels_equal_compute_channels(name: str, system: NeckSystem,
 
 
 @needs_core
+@pytest.mark.parametrize("name, system", SYSTEMS[:4], ids=[s[0] for s in SYSTEMS[:4]])
+def test_light_samples_are_criteria_channels(name: str, system: NeckSystem,
+                                             rng: np.random.Generator) -> None:
+    """The high-rate path: at a "light" sample the core computes only the head acceleration
+    and the joint loads, the same numbers as in full (the same code), and those are
+    criteria_channels' (names, order, values to 1e-10 of the peak); the first sample is
+    always full, the other columns of a light one 0."""
+    from pinneck.physics import core_channels as cc
+    from pinneck.physics.channels import criteria_channels
+
+    t = np.linspace(0.0, 0.12, 13)
+    p, n = system.params, system.n
+    y = np.stack([np.concatenate([rng.uniform(p.xmin, p.xmax) * 0.5, rng.normal(0, 0.5, n)])
+                  for _ in t], axis=1)
+    light = np.arange(t.size) % 3 != 0
+    light[0] = True  # computed in full all the same
+    lay, full = cc.channel_rows(system, t, y)
+    _, rows = cc.channel_rows(system, t, y, light=light)
+    np.testing.assert_array_equal(rows[~light], full[~light])
+    np.testing.assert_array_equal(rows[0], full[0])
+    got = cc.criteria_from_rows(system, lay, rows)
+    assert got.keys() == cc.criteria_from_rows(system, lay, full).keys()
+    for key, values in cc.criteria_from_rows(system, lay, full).items():
+        np.testing.assert_array_equal(got[key], values)
+    ref = criteria_channels(system, t, y)
+    assert list(got) == list(ref)
+    for key, values in ref.items():
+        bound = 1e-10 * np.max(np.abs(values)) + 1e-14
+        assert np.max(np.abs(got[key] - values)) <= bound, (name, key)
+    head = 18 * lay.frames["head:com"]
+    kept = np.zeros(rows.shape[1], dtype=bool)
+    kept[head:head + 9] = kept[head + 12:head + 18] = True  # the head's kinematics but rot
+    kept[lay.base + 6:] = True  # the loads
+    assert not np.any(rows[1:][light[1:]][:, ~kept])
+
+
+@needs_core
 def test_core_runs_keep_the_run_budget(head_neck: pinneck.NeckModel,
                                        tissue: pinneck.TissueSet) -> None:
     """max_steps (issue 13's run budget) stops a CORE run as it stops a Python one."""

@@ -8,6 +8,7 @@ same order.
 from __future__ import annotations
 
 import filecmp
+import os
 import shutil
 from pathlib import Path
 
@@ -16,11 +17,13 @@ import pytest
 
 from pinneck.analysis.validation.dtw import banded_dtw_path
 from pinneck.apps.sweep import Sweep, grid, run_sweep
-from pinneck.io.results import Result, Series, _csv_text, load_result
+from pinneck.io import csvformat
+from pinneck.io.results import Result, Series, _csv_bytes, load_result
 from pinneck.physics import core
 from references import dtw_path_cell_by_cell, tiny_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
+REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
 needs_core = pytest.mark.skipif(not core.available(), reason="compiled core not built")
 
 #: A cheap scenario with the high-rate output (40 ms).
@@ -38,11 +41,40 @@ def _reference_csv(series: Series) -> str:
     return "\n".join([header] + [",".join(f"{x:.10g}" for x in row) for row in body]) + "\n"
 
 
+#: Values where %g's spelling changes: exponent thresholds, rounding up to a new digit,
+#: zeros, subnormals, the extremes, nan and inf.
+SPECIAL = [np.nan, -np.nan, np.inf, -np.inf, 0.0, -0.0, 5e-324, 2.2250738585072014e-308,
+           1.7976931348623157e308, -1.7976931348623157e308, 1e-4, 1e-5, 9.99999999995e-5,
+           0.000099999999995, 1e10, 1e9, 9999999999.5, 9999999999.4, 99999.999995,
+           123456789012.0, 1.00000000005, 0.5, 1.5, 2.5, 1e16, 1e300, -1e-300]
+
+
 def test_csv_rows_are_the_same_bytes_as_one_format_per_value(rng) -> None:
     values = {f"c{k}": rng.normal(size=40) * 10.0 ** rng.integers(-9, 6) for k in range(7)}
-    values["special"] = np.array([np.nan, np.inf, -np.inf, -0.0, 5e-324, 1e300] + [1.0] * 34)
+    values["special"] = np.array(SPECIAL + [1.0] * (40 - len(SPECIAL)))
     series = Series(np.arange(40) * 1e-4, values)
-    assert _csv_text(series) == _reference_csv(series)
+    assert _csv_bytes(series) == _reference_csv(series).encode()
+    empty = Series(np.zeros(0), {"a": np.zeros(0)})
+    assert _csv_bytes(empty) == _reference_csv(empty).encode()
+
+
+@pytest.mark.skipif(csvformat.compiled_formatter() is None and not REQUIRED,
+                    reason="compiled core not built")
+def test_compiled_csv_rows_are_the_python_twins_bytes(rng) -> None:
+    """std::to_chars in the core against Python's %.10g, value for value."""
+    fmt = csvformat.compiled_formatter()
+    wide = rng.normal(size=(400, 25)) * 10.0 ** rng.integers(-320, 300, size=(400, 25))
+    with np.errstate(over="ignore"):  # past the largest double: inf, also a case
+        near = np.concatenate([np.nextafter(np.array(SPECIAL[4:]), np.inf),
+                               np.nextafter(np.array(SPECIAL[4:]), -np.inf)])
+    grid = np.arange(3000) * 1e-4  # the sample times
+    rounded = np.round(rng.normal(size=3000), 3)  # short decimals
+    for body in (wide, np.array([SPECIAL]), near.reshape(1, -1), grid.reshape(-1, 3),
+                 rounded.reshape(-1, 6), wide[:, :1], np.zeros((3, 0))):
+        assert bytes(fmt(np.ascontiguousarray(body), csvformat.PRECISION)) == \
+            csvformat.format_rows_python(body)
+    strided = wide[::2, ::3]  # not contiguous: csv_bytes makes it so
+    assert csvformat.format_rows(strided) == csvformat.format_rows_python(strided)
 
 
 @needs_core

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "bdf.hpp"
+#include "csv.hpp"
 #include "cvbdf.hpp"
 #include "linear_ode.hpp"
 #include "neck_core.hpp"
@@ -72,12 +73,22 @@ void bind_cvbdf(nb::module_& m, const char* name) {
 }
 
 using ScipyBdf = pinneck::Bdf<pinneck::NeckCore>;
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 }  // namespace
 
 NB_MODULE(_core, m) {
   m.doc() = "pinneck's compiled core (C++17 on Pinocchio's C++ API): see pinneck.physics.core";
   m.attr("PINOCCHIO_VERSION") = PINNECK_PINOCCHIO_VERSION;
+  m.def("format_rows", [](const Eigen::Ref<const RowMat>& values, int precision) {
+    std::string text;
+    {
+      nb::gil_scoped_release release;
+      text = pinneck::format_rows(values.data(), values.rows(), values.cols(),
+                                  values.outerStride(), 1, precision);
+    }
+    return nb::bytes(text.data(), text.size());
+  }, "values"_a, "precision"_a, "CSV rows of the values as printf's %.<precision>g (bytes).");
 
   nb::class_<pinneck::Profile>(m, "Profile")
       .def_static("zero", []() { return pinneck::Profile(); })
@@ -218,8 +229,8 @@ NB_MODULE(_core, m) {
       .def("activation", &pinneck::NeckCore::activation, "t"_a)
       .def("event", &pinneck::NeckCore::event)
       .def("channels", &pinneck::NeckCore::channels, "t"_a, "y"_a, "frame_joints"_a,
-           "frame_placements"_a, "rel_a"_a, "rel_b"_a, "load_joints"_a,
-           nb::call_guard<nb::gil_scoped_release>())
+           "frame_placements"_a, "rel_a"_a, "rel_b"_a, "load_joints"_a, "light"_a = IVec(),
+           "light_frames"_a = IVec(), nb::call_guard<nb::gil_scoped_release>())
       .def("timings", [](pinneck::NeckCore& c, double t, const Vec& y, int reps) {
         double rhs_us = 0.0, aba_us = 0.0;
         c.timings(t, y, reps, rhs_us, aba_us);

@@ -1,6 +1,9 @@
 // The output channels of pinneck's compiled core (twin of pinneck.physics.channels.compute_channels):
 // kinematics of the frames, the head relative to the torso, the muscle moment and the joint
-// loads by inverse dynamics, one row per output sample.
+// loads by inverse dynamics, one row per output sample. A "light" sample (the high-rate grid's,
+// where only the head acceleration and the joint loads are read) computes the kinematics of
+// the light frames and the loads only, and leaves the other columns 0.
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -14,11 +17,16 @@ namespace pinneck {
 
 Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
                        const Mat& frame_placements, int rel_a, int rel_b,
-                       const IVec& load_joints) {
+                       const IVec& load_joints, const IVec& light, const IVec& light_frames) {
   Impl& p = *p_;
   const int n = p.n;
   const Eigen::Index nf = frame_joints.size(), nl = load_joints.size();
   Mat out = Mat::Zero(t.size(), 18 * nf + 6 + 6 * nl);
+  if (light.size() != 0 && light.size() != t.size())
+    throw std::invalid_argument("channels: light needs one flag per sample (or none)");
+  for (Eigen::Index f = 0; f < light_frames.size(); ++f)
+    if (light_frames[f] < 0 || light_frames[f] >= nf)
+      throw std::invalid_argument("channels: light_frames must index the frames");
   pin::Data kd(p.model), rd(p.model);
   std::vector<pin::SE3> place(nf);
   for (Eigen::Index f = 0; f < nf; ++f) {
@@ -27,9 +35,15 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
   }
   std::vector<Eigen::Matrix3d> r0(nf);
   Eigen::Matrix3d rel0;
-  Vec an(n), qf(p.model.nq), vf(p.model.nv), af(p.model.nv), tau(n);
+  Vec an(n), qf(p.model.nq), vf(p.model.nv), af(p.model.nv), tau(n), yk(y.rows());
+  std::vector<Eigen::Matrix3d> rot(nf);
+  // the rotations are from the first sample: it is always computed in full
+  std::vector<Eigen::Index> all(nf), few(light_frames.data(),
+                                         light_frames.data() + light_frames.size());
+  for (Eigen::Index f = 0; f < nf; ++f) all[f] = f;
   for (Eigen::Index k = 0; k < t.size(); ++k) {
-    const Vec yk = y.col(k);
+    const bool full = k == 0 || light.size() == 0 || light[k] == 0;
+    yk = y.col(k);
     p.accelerations(t[k], yk, an);
     for (int i = 0; i < 7; ++i) qf[i] = p.ts[i];
     for (int i = 0; i < 6; ++i) {
@@ -41,8 +55,7 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
     af.tail(n) = an;
     pin::forwardKinematics(p.model, kd, qf, vf, af);
     auto row = out.row(k);
-    std::vector<Eigen::Matrix3d> rot(nf);
-    for (Eigen::Index f = 0; f < nf; ++f) {
+    for (const Eigen::Index f : full ? all : few) {
       const int j = frame_joints[f];
       const pin::SE3 oMf = kd.oMi[j] * place[f];
       const pin::Motion vl = place[f].actInv(kd.v[j]);
@@ -54,17 +67,17 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
       row.segment<3>(18 * f) = oMf.translation();
       row.segment<3>(18 * f + 3) = r * vl.linear();
       row.segment<3>(18 * f + 6) = acc;
-      row.segment<3>(18 * f + 9) = pin::log3(Eigen::Matrix3d(r * r0[f].transpose()));
+      if (full) row.segment<3>(18 * f + 9) = pin::log3(Eigen::Matrix3d(r * r0[f].transpose()));
       row.segment<3>(18 * f + 12) = r * vl.angular();
       row.segment<3>(18 * f + 15) = r * al.angular();
     }
     const Eigen::Index base = 18 * nf;
-    if (rel_a >= 0 && rel_b >= 0) {
+    if (full && rel_a >= 0 && rel_b >= 0) {
       const Eigen::Matrix3d rel = rot[rel_a].transpose() * rot[rel_b];
       if (k == 0) rel0 = rel;
       row.segment<3>(base) = pin::log3(Eigen::Matrix3d(rel * rel0.transpose()));
     }
-    if (p.spec.muscles) {
+    if (full && p.spec.muscles) {
       Eigen::Vector3d moment = Eigen::Vector3d::Zero();
       tau.setZero();
       p.muscles(yk, tau, nullptr, &moment);

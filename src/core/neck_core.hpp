@@ -121,9 +121,12 @@ class NeckCore {
   // joint, placement) pos, vel, acc (classical), rot (from the first sample), angvel,
   // angacc in the world frame (18 numbers); then the head's rotation relative to the torso
   // (frames rel_a, rel_b), the muscle moment (3) and per joint in load_joints the load
-  // (force, moment) in its joint frame on the lower body (6). One row per sample.
+  // (force, moment) in its joint frame on the lower body (6). One row per sample. Samples
+  // flagged in light (size 0: none; the first sample never) get only the frames in
+  // light_frames (without their rot) and the loads; their other columns stay 0.
   Mat channels(const Vec& t, const Mat& y, const IVec& frame_joints, const Mat& frame_placements,
-               int rel_a, int rel_b, const IVec& load_joints);
+               int rel_a, int rel_b, const IVec& load_joints, const IVec& light,
+               const IVec& light_frames);
   // Mean wall time [us] of one right-hand side and of one ABA of the model at (t, y).
   void timings(double t, const Vec& y, int reps, double& rhs_us, double& aba_us);
 

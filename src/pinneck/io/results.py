@@ -26,7 +26,8 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 
 from pinneck.exceptions import InputError, NotFoundError
-from pinneck.io.fileio import atomic_write_text
+from pinneck.io.csvformat import csv_bytes
+from pinneck.io.fileio import atomic_write_bytes, atomic_write_text
 from pinneck.io.records import RatingReport, RunMeta, check_schema
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -152,11 +153,8 @@ class Result:
         return load_result(directory)
 
 
-def _csv_text(series: Series) -> str:
-    header = ",".join(["time_s", *series.channels])
-    body = np.column_stack([series.time_s, *series.channels.values()])
-    row = ",".join(["%.10g"] * body.shape[1])  # one % per row: 2x a format per value
-    return "\n".join([header] + [row % tuple(values) for values in body.tolist()]) + "\n"
+def _csv_bytes(series: Series) -> bytes:
+    return csv_bytes(["time_s", *series.channels], [series.time_s, *series.channels.values()])
 
 
 def save_result(result: Result, directory: str | Path) -> list[Path]:
@@ -171,10 +169,10 @@ def save_result(result: Result, directory: str | Path) -> list[Path]:
     """
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
-    written = [atomic_write_text(out / CHANNELS_FILE, _csv_text(Series(result.time_s,
-                                                                       result.channels)))]
+    written = [atomic_write_bytes(out / CHANNELS_FILE, _csv_bytes(Series(result.time_s,
+                                                                        result.channels)))]
     if result.high_rate is not None and result.high_rate.channels:
-        written.append(atomic_write_text(out / HIGH_RATE_FILE, _csv_text(result.high_rate)))
+        written.append(atomic_write_bytes(out / HIGH_RATE_FILE, _csv_bytes(result.high_rate)))
     else:
         (out / HIGH_RATE_FILE).unlink(missing_ok=True)
     meta = result.meta.to_dict() if result.meta is not None else {}

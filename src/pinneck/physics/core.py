@@ -23,6 +23,7 @@ from __future__ import annotations
 import importlib
 import math
 import sys
+import weakref
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -57,6 +58,9 @@ KNOWN_OPTIONS = frozenset({"t_end", "rtol", "atol", "method", "dt_out", "max_ste
                            "max_steps", "time_budget_s", "dt_high_rate"})
 
 _MODULE: list[Any] = []  # [module or None, reason]
+#: The compiled twin :func:`solve` built for a system and the end time it covers, by system
+#: (weakly): the run's channels (:func:`pinneck.physics.core_channels.channel_rows`) reuse it.
+BUILT: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
 _NOTICED: set[str] = set()
 
 
@@ -296,6 +300,7 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
     module, _ = _load()
     core = build(system, translation_limit=options.translation_limit,
                  rotation_limit=options.rotation_limit, t_end=float(options.t_end))
+    BUILT[system] = (float(options.t_end), core)  # its channels reuse it
     max_step = options.max_step if math.isfinite(options.max_step) else math.inf
     y0 = np.asarray(y0, dtype=float)
     args = (0.0, y0, float(options.t_end), float(options.rtol))
@@ -330,66 +335,10 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
 
 
 def channels(system: NeckSystem, t: np.ndarray, y: np.ndarray) -> dict[str, np.ndarray]:
-    """Every channel at the output times, computed by the core (twin of compute_channels).
+    """Every channel at the output times, computed by the core.
 
-    The same names, order, units and frames as :func:`pinneck.physics.channels.compute_channels`
-    (tests hold the two together); the kinematics, the inverse dynamics of the joint loads
-    and the muscle moment run in C++ in one call.
-
-    Args:
-        system: A system :func:`unsupported` accepts.
-        t: Output times, shape (N,) [s].
-        y: States [q_n; v_n] at those times, shape (2n, N).
+    See :func:`pinneck.physics.core_channels.channels`.
     """
-    from pinneck.occupant.model import COMPONENTS
+    from pinneck.physics.core_channels import channels as compiled_channels
 
-    neck, n = system.neck, system.n
-    if t.size == 0:
-        return {}
-    model = system.dynamics.model
-    frames: list[tuple[str, int]] = []  # (group, frame id) in compute_channels' order
-    for b in neck.bodies:
-        frames += [(b.name + ":com", b.com_frame_id), (b.name + ":body", b.frame_id)]
-    for label, fid in neck.points.items():
-        frames.append((label, fid))
-    index = {name: k for k, (name, _) in enumerate(frames)}
-    fj = np.array([model.frames[fid].parentJoint for _, fid in frames], dtype=np.int32)
-    fp = np.vstack([model.frames[fid].placement.homogeneous for _, fid in frames])
-    joints = np.array([c.joint_id for c in neck.connections], dtype=np.int32)
-    compiled = build(system, t_end=float(np.max(t)))
-    rows = compiled.channels(np.asarray(t, dtype=float), np.asarray(y, dtype=float), fj, fp,
-                             index["torso:body"], index["head:body"], joints)
-    out: dict[str, np.ndarray] = {}
-
-    def put(name: str, block: np.ndarray, axes: tuple[str, ...] = ("x", "y", "z")) -> None:
-        for k, ax in enumerate(axes):
-            out[f"{name}.{ax}"] = block[:, k].copy()
-
-    for b in neck.bodies:
-        m, r = 18 * index[b.name + ":com"], 18 * index[b.name + ":body"]
-        put(f"{b.name}.pos", rows[:, m:m + 3])
-        put(f"{b.name}.vel", rows[:, m + 3:m + 6])
-        put(f"{b.name}.acc", rows[:, m + 6:m + 9])
-        put(f"{b.name}.rot", rows[:, r + 9:r + 12])
-        put(f"{b.name}.angvel", rows[:, r + 12:r + 15])
-        put(f"{b.name}.angacc", rows[:, r + 15:r + 18])
-    for label in neck.points:
-        p = 18 * index[label]
-        put(f"{label}.pos", rows[:, p:p + 3])
-        put(f"{label}.vel", rows[:, p + 3:p + 6])
-        put(f"{label}.acc", rows[:, p + 6:p + 9])
-    base = 18 * len(frames)
-    put("head_rel_torso.rot", rows[:, base:base + 3])
-    if system.muscles is not None:
-        put("muscles.moment", rows[:, base + 3:base + 6])
-    for k, c in enumerate(neck.connections):
-        cols = [COMPONENTS.index(comp) for comp in c.components]
-        q = np.zeros((t.size, 6))
-        qd = np.zeros((t.size, 6))
-        q[:, cols] = y[:n][c.v_slice].T
-        qd[:, cols] = y[n:][c.v_slice].T
-        put(f"{c.name}.q", q, COMPONENTS)
-        put(f"{c.name}.qd", qd, COMPONENTS)
-        put(f"{c.name}.force", rows[:, base + 6 + 6 * k:base + 9 + 6 * k])
-        put(f"{c.name}.moment", rows[:, base + 9 + 6 * k:base + 12 + 6 * k])
-    return out
+    return compiled_channels(system, t, y)

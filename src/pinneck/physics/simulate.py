@@ -351,13 +351,13 @@ def simulate(
     hit = np.isin(sol.t, t_fine) if t_fine.size else None
     fine = None
     if engine == "compiled":  # one call of the core on the union of both grids
-        every = core.channels(system, sol.t, sol.y)
-        channels = {k: v[main] for k, v in every.items()}
+        from pinneck.physics import core_channels as cc
+
+        # the high-rate samples off the main grid need only criteria_channels' channels
+        lay, rows = cc.channel_rows(system, sol.t, sol.y, light=~main)
+        channels = cc.channels_from_rows(system, lay, rows[main], sol.y[:, main])
         if hit is not None:  # criteria_channels' names and order, the same values
-            names = ["head.acc.x", "head.acc.y", "head.acc.z"] + [
-                f"{c.name}.{q}.{a}" for c in neck.connections for q in ("force", "moment")
-                for a in "xyz"]
-            fine = Series(sol.t[hit], {k: every[k][hit] for k in names})
+            fine = Series(sol.t[hit], cc.criteria_from_rows(system, lay, rows[hit]))
     else:
         channels = compute_channels(system, sol.t[main], sol.y[:, main])
         if hit is not None:

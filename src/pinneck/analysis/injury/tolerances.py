@@ -24,6 +24,7 @@ the file, the dotted key, the value found and what is allowed.
 
 from __future__ import annotations
 
+import functools
 import re
 import tomllib
 from collections.abc import Mapping
@@ -136,6 +137,16 @@ def load_tolerances(path: str | Path | None = None) -> ToleranceTable:
         except OSError as exc:
             raise InputError(source, None, exc.strerror or str(exc),
                              "a readable TOML tolerance file") from None
+    return _parsed(text, source)
+
+
+@functools.lru_cache(maxsize=8)
+def _parsed(text: str, source: str) -> ToleranceTable:
+    """The table of a file's text, parsed once.
+
+    Frozen, so shared by every call with the same text (a sweep evaluates the same table
+    for every run). Errors are not cached.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
