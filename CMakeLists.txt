@@ -84,7 +84,7 @@ find_package(nanobind CONFIG REQUIRED)
 # No -march=native: Eigen's alignment must match the wheel's library.
 nanobind_add_module(_core NB_STATIC src/core/bindings.cpp src/core/neck_core.cpp
                     src/core/jacobian.cpp src/core/channels.cpp src/core/motion.cpp
-                    src/core/csv.cpp)
+                    src/core/csv.cpp src/core/hic.cpp)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_default Eigen3::Eigen)
 target_compile_definitions(_core PRIVATE PINNECK_PINOCCHIO_VERSION="${pinocchio_VERSION}")
 target_compile_options(_core PRIVATE -O3)

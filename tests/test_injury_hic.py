@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -11,6 +12,11 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
 from pinneck.analysis.injury import hic, hic15, hic36
+from pinneck.analysis.injury.hic_search import (
+    compiled_finder,
+    window_search,
+    window_search_pairwise,
+)
 from pinneck.exceptions import InputError
 
 FS = 100_000.0  # [Hz]
@@ -148,3 +154,57 @@ def test_hic_is_invariant_to_a_time_shift(a: list, shift: float, window: int) ->
     assert moved.value == pytest.approx(base.value, rel=1e-6, abs=1e-12)
     if base.value > 0:
         assert moved.t1 - shift == pytest.approx(base.t1, abs=1e-9)
+
+
+# ---------------------------------------------------------------------------------------
+# the search with the compiled core's candidates against the pairwise one (its twin)
+
+
+def _signals(rng: np.random.Generator) -> list[tuple[np.ndarray, np.ndarray, float]]:
+    """Times, accelerations [g] and window limits where ties and flat stretches are common."""
+    from scipy.integrate import cumulative_trapezoid
+
+    out = []
+    for trial in range(300):
+        n = int(rng.integers(2, 400))
+        step = float(rng.choice([1e-4, 1e-3, 2.5e-4, 1e-3 / 3]))
+        t = np.arange(n) * step + float(rng.choice([0.0, 0.1, -0.05, 1e3]))
+        kind = trial % 6
+        if kind == 0:
+            a = rng.random(n) * 100
+        elif kind == 1:
+            a = np.round(rng.random(n) * 3) * 10  # equal windows: ties
+        elif kind == 2:
+            a = np.zeros(n)
+            a[rng.integers(0, n)] = 5.0
+        elif kind == 3:
+            a = np.abs(np.sin(np.arange(n) / 7.0)) * 50
+        elif kind == 4:
+            a = np.where(rng.random(n) < 0.5, 0.0, 20.0)
+        else:
+            a = np.zeros(n)  # every window 0
+        limit = float(rng.choice([step, 0.015, 0.036, 0.005, 10 * step])) + 1e-6 * step
+        out.append((t, cumulative_trapezoid(a, t, initial=0.0), limit))
+    return out
+
+
+def test_candidate_search_is_the_pairwise_search() -> None:
+    """The same value and window, to the last bit, on 300 signals with ties and zeros (with
+    the core: its candidates; without: the pairwise search itself)."""
+    if os.environ.get("PINNECK_REQUIRE_CORE") == "1":
+        assert compiled_finder() is not None
+    for t, v, limit in _signals(np.random.default_rng(11)):
+        assert window_search(t, v, limit) == window_search_pairwise(t, v, limit)
+
+
+def test_candidate_search_on_a_sled_pulse_and_its_main_grid() -> None:
+    """A half-sine head pulse at 10 kHz with noise, HIC15 and HIC36 (a sweep run's case)."""
+    from scipy.integrate import cumulative_trapezoid
+
+    rng = np.random.default_rng(3)
+    t = np.arange(1501) * 1e-4
+    a = 15 * np.sin(np.pi * np.clip(t / 0.1, 0, 1)) ** 2 + rng.random(t.size) * 0.1
+    v = cumulative_trapezoid(a, t, initial=0.0)
+    for window in (0.015, 0.036):
+        limit = window + 1e-10
+        assert window_search(t, v, limit) == window_search_pairwise(t, v, limit)

@@ -4,6 +4,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
 
 #include <limits>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "bdf.hpp"
 #include "csv.hpp"
+#include "hic.hpp"
 #include "cvbdf.hpp"
 #include "linear_ode.hpp"
 #include "neck_core.hpp"
@@ -89,6 +91,17 @@ NB_MODULE(_core, m) {
     }
     return nb::bytes(text.data(), text.size());
   }, "values"_a, "precision"_a, "CSV rows of the values as printf's %.<precision>g (bytes).");
+  m.def("hic_candidates", [](const Vec& t, const Vec& v, double limit, double tie,
+                             double margin) {
+    if (t.size() != v.size()) throw std::invalid_argument("hic_candidates: t and v differ");
+    pinneck::HicCandidates c;
+    {
+      nb::gil_scoped_release release;
+      c = pinneck::hic_candidates(t.data(), v.data(), t.size(), limit, tie, margin);
+    }
+    return std::make_tuple(c.lag, c.start, c.flat_lag, c.flat_start, c.lags);
+  }, "t"_a, "v"_a, "limit"_a, "tie"_a, "margin"_a,
+        "HIC's candidate windows: (lag, start, flat lag, its first start, lags with a window).");
 
   nb::class_<pinneck::Profile>(m, "Profile")
       .def_static("zero", []() { return pinneck::Profile(); })

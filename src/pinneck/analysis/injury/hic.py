@@ -9,8 +9,9 @@ with ``a`` the resultant head (mass centre) acceleration in g and ``Δ`` = 15 ms
 49 CFR 571.208 S6.2) or 36 ms (HIC36). The integral is the cumulative trapezoid of the samples,
 and the maximum is taken over every pair of sample times ``t_i < t_j`` with
 ``t_j - t_i <= Δ``: no grid, no golden-section search, so the result is the exact maximum for
-the piecewise-linear signal between samples at sample-time window ends. The cost is
-O(N·W) with W the number of samples in the longest window.
+the piecewise-linear signal between samples at sample-time window ends
+(:mod:`pinneck.analysis.injury.hic_search`: every window visited in the compiled core, the
+few that can win evaluated in NumPy; the pairwise NumPy search is its twin).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from pinneck.analysis.injury.hic_search import window_search
 from pinneck.analysis.signals import check_signal, check_time, cumulative_trapezoid, resultant
 from pinneck.exceptions import InputError
 from pinneck.occupant.seed_tables import STANDARD_GRAVITY
@@ -27,8 +29,6 @@ from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 #: Largest head acceleration [g] accepted without an explicit ``units="g"``. A human head in a
 #: crash stays far below it; a larger value is most likely a signal in m/s².
 MAX_PLAUSIBLE_HEAD_G = 1000.0
-#: HIC values of two windows closer than this (relative) are a tie [-].
-_TIE_RTOL = 1e-12
 #: Units accepted for the acceleration argument of :func:`hic`.
 ACCELERATION_UNITS: tuple[str, ...] = ("g", "m/s^2")
 
@@ -95,21 +95,8 @@ def hic(
         )
     a = _resultant_g(acceleration_g, t.size, units)
     velocity = cumulative_trapezoid(a, t)  # [g·s]
-    best, best_i, best_j = 0.0, 0, 1
     limit = float(max_window_s) + 1e-6 * step  # tolerate rounding of the sample times
-    for lag in range(1, t.size):
-        dt = t[lag:] - t[:-lag]
-        inside = dt <= limit
-        if not inside.any():
-            break
-        dv = np.maximum(velocity[lag:] - velocity[:-lag], 0.0)
-        value = np.where(inside, dt * (dv / dt) ** 2.5, -1.0)
-        top = float(value.max())
-        # Windows within rounding of the best are ties: the earliest one wins, and across
-        # lags the shorter one, so that shifting the time axis cannot change the window.
-        i = int(np.flatnonzero(value >= top - _TIE_RTOL * abs(top))[0])
-        if value[i] > best * (1.0 + _TIE_RTOL):
-            best, best_i, best_j = float(value[i]), i, i + lag
+    best, best_i, best_j = window_search(t, velocity, limit)
     t1, t2 = float(t[best_i]), float(t[best_j])
     mean = float((velocity[best_j] - velocity[best_i]) / (t2 - t1))
     return HICResult(value=best, t1=t1, t2=t2, max_window_s=float(max_window_s),
