@@ -383,9 +383,10 @@ def test_channels_equal_compute_channels(name: str, system: NeckSystem,
 @pytest.mark.parametrize("name, system", SYSTEMS[:4], ids=[s[0] for s in SYSTEMS[:4]])
 def test_light_samples_are_criteria_channels(name: str, system: NeckSystem,
                                              rng: np.random.Generator) -> None:
-    """The high-rate path: at a "light" sample the core computes only the head acceleration
-    and the joint loads, the same numbers as in full (the same code), and those are
-    criteria_channels' (names, order, values to 1e-10 of the peak); the first sample is
+    """The high-rate path: at a "light" sample the core computes only the joint loads (the
+    same numbers as in full: the same inverse dynamics) and the head's kinematics (from the
+    inverse dynamics' pass instead of the forward kinematics: equal to rounding), and those
+    are criteria_channels' (names, order, values to 1e-10 of the peak); the first sample is
     always full, the other columns of a light one 0."""
     from pinneck.physics import core_channels as cc
     from pinneck.physics.channels import criteria_channels
@@ -403,13 +404,20 @@ def test_light_samples_are_criteria_channels(name: str, system: NeckSystem,
     got = cc.criteria_from_rows(system, lay, rows)
     assert got.keys() == cc.criteria_from_rows(system, lay, full).keys()
     for key, values in cc.criteria_from_rows(system, lay, full).items():
-        np.testing.assert_array_equal(got[key], values)
+        if key.startswith("head."):  # the rounding of another sum: 1e-12 of the peak
+            bound = 1e-12 * np.max(np.abs(values)) + 1e-12
+            assert np.max(np.abs(got[key] - values)) <= bound, (name, key)
+        else:
+            np.testing.assert_array_equal(got[key], values)
+    head = 18 * lay.frames["head:com"]
+    for block in (slice(head, head + 9), slice(head + 12, head + 18)):  # all but rot
+        scale = np.max(np.abs(full[:, block])) + 1.0
+        assert np.max(np.abs(rows[:, block] - full[:, block])) <= 1e-12 * scale, name
     ref = criteria_channels(system, t, y)
     assert list(got) == list(ref)
     for key, values in ref.items():
         bound = 1e-10 * np.max(np.abs(values)) + 1e-14
         assert np.max(np.abs(got[key] - values)) <= bound, (name, key)
-    head = 18 * lay.frames["head:com"]
     kept = np.zeros(rows.shape[1], dtype=bool)
     kept[head:head + 9] = kept[head + 12:head + 18] = True  # the head's kinematics but rot
     kept[lay.base + 6:] = True  # the loads

@@ -1,8 +1,10 @@
 // The output channels of pinneck's compiled core (twin of pinneck.physics.channels.compute_channels):
 // kinematics of the frames, the head relative to the torso, the muscle moment and the joint
 // loads by inverse dynamics, one row per output sample. A "light" sample (the high-rate grid's,
-// where only the head acceleration and the joint loads are read) computes the kinematics of
-// the light frames and the loads only, and leaves the other columns 0.
+// where only the head acceleration and the joint loads are read) computes the loads and the
+// kinematics of the light frames only, from the inverse dynamics' own pass (its placements,
+// velocities and accelerations less gravity: no forward kinematics), and leaves the other
+// columns 0.
 #include <stdexcept>
 #include <vector>
 
@@ -37,6 +39,7 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
   Eigen::Matrix3d rel0;
   Vec an(n), qf(p.model.nq), vf(p.model.nv), af(p.model.nv), tau(n), yk(y.rows());
   std::vector<Eigen::Matrix3d> rot(nf);
+  std::vector<int> path;  // a light frame's joint and its ancestors
   // the rotations are from the first sample: it is always computed in full
   std::vector<Eigen::Index> all(nf), few(light_frames.data(),
                                          light_frames.data() + light_frames.size());
@@ -53,13 +56,28 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
     qf.tail(n) = yk.head(n);
     vf.tail(n) = yk.tail(n);
     af.tail(n) = an;
-    pin::forwardKinematics(p.model, kd, qf, vf, af);
+    pin::rnea(p.model, rd, qf, vf, af);
+    if (full) pin::forwardKinematics(p.model, kd, qf, vf, af);
     auto row = out.row(k);
     for (const Eigen::Index f : full ? all : few) {
       const int j = frame_joints[f];
-      const pin::SE3 oMf = kd.oMi[j] * place[f];
-      const pin::Motion vl = place[f].actInv(kd.v[j]);
-      const pin::Motion al = place[f].actInv(kd.a[j]);
+      pin::SE3 oMj = pin::SE3::Identity();
+      pin::Motion vj = pin::Motion::Zero(), aj = pin::Motion::Zero();
+      if (full) {
+        oMj = kd.oMi[j];
+        vj = kd.v[j];
+        aj = kd.a[j];
+      } else if (j > 0) {  // from RNEA's pass: its placements, velocities, a - gravity
+        path.clear();
+        for (int i = j; i > 0; i = p.model.parents[i]) path.push_back(i);
+        oMj = rd.liMi[path.back()];
+        for (auto it = path.rbegin() + 1; it != path.rend(); ++it) oMj = oMj * rd.liMi[*it];
+        vj = rd.v[j];
+        aj = rd.a_gf[j] + oMj.actInv(p.model.gravity);
+      }
+      const pin::SE3 oMf = oMj * place[f];
+      const pin::Motion vl = place[f].actInv(vj);
+      const pin::Motion al = place[f].actInv(aj);
       const Eigen::Matrix3d& r = oMf.rotation();
       rot[f] = r;
       if (k == 0) r0[f] = r;
@@ -83,7 +101,6 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
       p.muscles(yk, tau, nullptr, &moment);
       row.segment<3>(base + 3) = moment;
     }
-    pin::rnea(p.model, rd, qf, vf, af);
     for (Eigen::Index c = 0; c < nl; ++c) {
       const int j = load_joints[c];
       const Eigen::Matrix3d r =

@@ -278,8 +278,20 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     return pool
 
 
+#: What the summary imports (:func:`~pinneck.apps.sweep.summary.write_summary`): imported by
+#: this process while the workers run, not after them (0.3-0.5 s).
+SUMMARY_IMPORTS = ("pandas", "pyarrow.parquet")
+
+
 def _run_pool(pool: ProcessPoolExecutor, fn: Callable, todo: list[dict], bar: Any) -> None:
+    import importlib
+
     pending = {pool.submit(fn, task) for task in todo}
+    for name in SUMMARY_IMPORTS:
+        try:
+            importlib.import_module(name)
+        except ImportError:  # pyarrow is optional (write_summary warns)
+            pass
     while pending:
         done, pending = wait(pending, return_when=FIRST_COMPLETED)
         for fut in done:
