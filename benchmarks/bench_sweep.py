@@ -7,7 +7,8 @@ Run: ``python benchmarks/bench_sweep.py [--runs N] [--repeat R] [--method CORE|B
 1. **CPU per run** (``time.process_time``) of ``run_one``, in this process after three warm-up
    runs, split into its parts: the scenario (parameters applied, parsed), the run (integration
    and channels), the folder's files, the injury criteria, the rest (peaks, marker). The
-   primary figure: it does not depend on the other jobs of a shared machine.
+   primary figure: it does not depend on the other jobs of a shared machine. Then the wall
+   time the run's files wait for the disk (``os.fsync``, not CPU) and their number.
 2. **Throughput**: a sweep of ``--runs`` runs with 1 worker (in-process) and with 2 worker
    processes, interleaved, ``--repeat`` times; each row gives the load average next to it and
    the CPU of this process and of its workers. The efficiency is the 2-worker rate over
@@ -65,6 +66,17 @@ def cpu_per_run(sweep: Sweep, warm: int = 3) -> dict[str, float]:
         patched.append((owner, name, fn))
         setattr(owner, name, timed)
 
+    flushes = [0.0, 0]  # the wall time of the disk flushes (os.fsync): not CPU
+    fsync = os.fsync
+
+    def timed_fsync(fd: int) -> None:
+        t0 = time.perf_counter()
+        fsync(fd)
+        flushes[0] += time.perf_counter() - t0
+        flushes[1] += 1
+
+    patched.append((os, "fsync", fsync))
+    os.fsync = timed_fsync
     clock(scenario, "scenario_from_dict", "scenario")
     clock(scenario.Scenario, "run", "run")
     clock(results.Result, "save", "files")
@@ -80,6 +92,7 @@ def cpu_per_run(sweep: Sweep, warm: int = 3) -> dict[str, float]:
                 runmod.run_one(task)
             for key in parts:
                 parts[key] = 0.0
+            flushes[:] = [0.0, 0]
             t0 = time.process_time()
             for task in tasks[warm:]:
                 runmod.run_one(task)
@@ -91,6 +104,8 @@ def cpu_per_run(sweep: Sweep, warm: int = 3) -> dict[str, float]:
     out = {k: v / count * 1e3 for k, v in parts.items()}
     out["other"] = total / count * 1e3 - sum(out.values())
     out["total"] = total / count * 1e3
+    out["fsync wall"] = flushes[0] / count * 1e3
+    out["fsyncs"] = flushes[1] / count
     return out
 
 
@@ -115,7 +130,7 @@ def main(runs: int = 40, repeat: int = 1, method: str = "CORE", cpu_only: bool =
     cpu = cpu_per_run(sweep_of(max(runs // 2, 13), method))
     out(f"1. CPU per run in a warm worker ({method}, {max(runs // 2, 13) - 3} runs, "
         f"load {os.getloadavg()[0]:.1f}) [ms]")
-    out(table([tuple(f"{cpu[k]:.1f}" for k in cpu)], tuple(cpu)))
+    out(table([tuple(f"{cpu[k]:.1f}" for k in cpu)], tuple(cpu)))  # the last two: the disk
     result: dict[Any, Any] = {"cpu": cpu}
     if cpu_only:
         return result
