@@ -238,13 +238,8 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 1,
 def _bar(total: int, done: int, enabled: bool, name: str) -> Any:
     from tqdm import tqdm
 
-    class Bar(tqdm):  # type: ignore[type-arg]
-        # no monitor thread (tqdm starts one even for a disabled bar): it would outlive the
-        # sweep and make the next sweep's pool in this process start from a forkserver
-        monitor_interval = 0
-
-    return Bar(total=total, initial=done, disable=not enabled, desc=f"sweep {name}",
-               unit="run", dynamic_ncols=True)
+    return tqdm(total=total, initial=done, disable=not enabled, desc=f"sweep {name}",
+                unit="run", dynamic_ncols=True)
 
 
 #: What a run imports (the compiled core, the criteria's filters too): imported once before
