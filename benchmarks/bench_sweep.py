@@ -11,7 +11,8 @@ Run: ``python benchmarks/bench_sweep.py [--runs N] [--repeat R] [--method CORE|B
    time the run's files wait for the disk (``os.fsync``, not CPU) and their number.
 2. **Throughput**: a sweep of ``--runs`` runs with 1 worker (in-process) and with 2 worker
    processes, interleaved, ``--repeat`` times; each row gives the load average next to it and
-   the CPU of this process and of its workers. The efficiency is the 2-worker rate over
+   the CPU of all processes (each sweep in a fresh process: its start-up included, its pool
+   forked as ``pinneck sweep``'s is). The efficiency is the 2-worker rate over
    twice the 1-worker rate of the same round. On a machine others use it is noise: read
    the CPU per run, and time the rates when the machine is quiet.
 """
@@ -20,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import tempfile
 import time
 from collections.abc import Callable
@@ -29,7 +29,7 @@ from typing import Any
 
 from _common import NBDL, table
 
-from pinneck.apps.sweep import Sweep, grid, load_sweep, run_sweep
+from pinneck.apps.sweep import Sweep, grid, load_sweep
 
 SPEC = Path(__file__).resolve().parent / "sweep_200.toml"
 
@@ -109,24 +109,39 @@ def cpu_per_run(sweep: Sweep, warm: int = 3) -> dict[str, float]:
     return out
 
 
-def throughput(sweep: Sweep, workers: int) -> dict[str, float]:
-    """One sweep into a temporary folder: runs/min, wall, CPU of this process and workers."""
+#: One sweep in a fresh process (its pool forks from a process that has run nothing yet, as
+#: ``pinneck sweep`` does): prints runs/min, wall, load, CPU of the process and its workers.
+DRIVER = """
+import json, os, resource, sys, tempfile, time
+sys.path.insert(0, sys.argv[1])
+import bench_sweep
+from pinneck.apps.sweep import run_sweep
+if __name__ == "__main__":
+    sweep = bench_sweep.sweep_of(int(sys.argv[2]), sys.argv[3])
     load = os.getloadavg()[0]
-    c0 = time.process_time()
-    k0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     with tempfile.TemporaryDirectory() as tmp:
-        rep = run_sweep(sweep, tmp, workers=workers, progress=False)
-    k1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    children = k1.ru_utime - k0.ru_utime + k1.ru_stime - k0.ru_stime
+        rep = run_sweep(sweep, tmp, workers=int(sys.argv[4]), progress=False)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
     assert not rep.failed, rep.failed
-    return {"rate": rep.ran / rep.wall_s * 60.0, "wall": rep.wall_s, "load": load,
-            "cpu": time.process_time() - c0, "children": children}
+    print(json.dumps({"rate": rep.ran / rep.wall_s * 60.0, "wall": rep.wall_s, "load": load,
+                      "cpu": time.process_time(), "children": kids.ru_utime + kids.ru_stime}))
+"""
+
+
+def throughput(runs: int, method: str, workers: int) -> dict[str, float]:
+    """One sweep in a fresh process (:data:`DRIVER`): runs/min, wall, CPU of all processes."""
+    import json
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", DRIVER, str(Path(__file__).parent), str(runs),
+                           method, str(workers)], check=True, capture_output=True, text=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def main(runs: int = 40, repeat: int = 1, method: str = "CORE", cpu_only: bool = False,
          out: Callable[[str], None] = print) -> dict:
     """Print both tables; return {1: best 1-worker rate, 2: best 2-worker rate, "cpu": ...}."""
-    sweep = sweep_of(runs, method)
     cpu = cpu_per_run(sweep_of(max(runs // 2, 13), method))
     out(f"1. CPU per run in a warm worker ({method}, {max(runs // 2, 13) - 3} runs, "
         f"load {os.getloadavg()[0]:.1f}) [ms]")
@@ -136,7 +151,7 @@ def main(runs: int = 40, repeat: int = 1, method: str = "CORE", cpu_only: bool =
         return result
     rows, best = [], {1: 0.0, 2: 0.0}
     for r in range(repeat):
-        got = {w: throughput(sweep, w) for w in (1, 2)}  # interleaved
+        got = {w: throughput(runs, method, w) for w in (1, 2)}  # interleaved
         for w, g in got.items():
             best[w] = max(best[w], g["rate"])
             eff = "" if w == 1 else f"{got[2]['rate'] / got[1]['rate'] / 2 * 100:.0f} %"
