@@ -242,11 +242,14 @@ def _bar(total: int, done: int, enabled: bool, name: str) -> Any:
                 unit="run", dynamic_ncols=True)
 
 
-#: What a run imports (the compiled core, the criteria's filters too): imported once before
-#: the workers start, not once in each (0.4 s a worker).
+#: What a run imports (the compiled core and its channels, the criteria, the CSV writer):
+#: imported once before the workers start, not once in each (0.4 s a worker). No SciPy
+#: signal or stats: a run no longer imports them (the CFC filters load SciPy's compiled
+#: lfilter alone), and they cost the pool's start 0.9 s.
 PRELOAD = ("pinneck.physics.scenario", "pinneck.apps.sweep", "pinneck.apps.sweep.run",
            "pinneck.analysis.injury", "pinneck.analysis.injury.report", "pinneck.physics.core",
-           "pinneck._core", "scipy.signal", "scipy.stats")
+           "pinneck.physics.core_channels", "pinneck.analysis.injury.hic_search",
+           "pinneck.io.csvformat", "pinneck._core")
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
