@@ -55,7 +55,16 @@ if __name__ == "__main__":
 
 
 def _env(src: Path) -> dict[str, str]:
-    """Environment running the package from ``src`` (ahead of an editable install)."""
+    """Environment running the package from ``src`` (ahead of an editable install).
+
+    When the installed package is ``src`` itself (an editable install of this tree, whose
+    compiled core lives in the install, not in ``src``), the environment is left as it is, so
+    that the run finds that core.
+    """
+    spec = importlib.util.find_spec("pinneck")
+    if spec is not None and spec.origin and (
+            Path(spec.origin).resolve().parent == (src / "pinneck").resolve()):
+        return dict(os.environ)
     env = dict(os.environ, PYTHONPATH=str(src))
     skip = [getattr(f, "path", "") for f in sys.meta_path
             if type(f).__name__ == "ScikitBuildRedirectingFinder"]
