@@ -176,13 +176,24 @@ NB_MODULE(_core, m) {
               const Vec& band, int unloading, bool muscles, double kp, double kd,
               double max_moment, const IVec& muscle_axes, const Mat& r0t, int head_joint,
               const IVec& off, const Vec& limits, const Vec& q0, const Vec& act_t,
-              const Vec& act_a, double tone, const pinneck::Motion& motion) {
+              const Vec& act_a, double tone, const IVec& visco_index, const Vec& visco_g,
+              const Vec& visco_tau, const pinneck::Motion& motion) {
              if (act_t.size() != act_a.size() || act_t.size() == 1)
                throw std::invalid_argument(
                    "the activation table needs as many times as values, none or at least 2");
              for (Eigen::Index k = 1; k < act_t.size(); ++k)
                if (!(act_t[k] > act_t[k - 1]))
                  throw std::invalid_argument("the activation table's times must increase");
+             const Eigen::Index nv = gravity.size() > 0 ? q0.size() : 0;
+             if (visco_g.size() != visco_index.size() || visco_tau.size() != visco_index.size())
+               throw std::invalid_argument(
+                   "the viscoelastic arms need one g1 and one tau1 per coordinate index");
+             for (Eigen::Index k = 0; k < visco_index.size(); ++k) {
+               if (visco_index[k] < 0 || visco_index[k] >= nv)
+                 throw std::invalid_argument("a viscoelastic arm's coordinate index is out of range");
+               if (!(visco_g[k] > 0.0) || !(visco_tau[k] > 0.0))
+                 throw std::invalid_argument("a viscoelastic arm needs g1 > 0 and tau1 > 0");
+             }
              pinneck::Spec s;
              s.tree = tree;
              s.chain = chain;
@@ -203,9 +214,13 @@ NB_MODULE(_core, m) {
              s.act_t = act_t;
              s.act_a = act_a;
              s.tone = tone;
+             s.visco_index = visco_index;
+             s.visco_g = visco_g;
+             s.visco_tau = visco_tau;
              new (self) pinneck::NeckCore(s, motion);
            })
       .def_prop_ro("n", &pinneck::NeckCore::n)
+      .def_prop_ro("m", &pinneck::NeckCore::m)
       .def("rhs", [](pinneck::NeckCore& c, double t, const Vec& y) {
         Vec f;
         c.rhs(t, y, f);

@@ -54,7 +54,7 @@ Mat NeckCore::channels(const Vec& t, const Mat& y, const IVec& frame_joints,
       af[i] = p.ts[13 + i];
     }
     qf.tail(n) = yk.head(n);
-    vf.tail(n) = yk.tail(n);
+    vf.tail(n) = yk.segment(n, n);
     af.tail(n) = an;
     pin::rnea(p.model, rd, qf, vf, af);
     if (full) pin::forwardKinematics(p.model, kd, qf, vf, af);

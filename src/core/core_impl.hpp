@@ -32,10 +32,13 @@ struct NeckCore::Impl {
   double act = 1.0;  // the muscles' activation at torso_t
   Eigen::Index act_hint = 0;
   // Newton data
-  Mat M, Dq, Dv;
+  Mat M, Dq, Dv, Dqt;  // Dqt: Dq with the arms' states eliminated for the factor's c
   Eigen::PartialPivLU<Mat> lu;
   double c = 0.0;
   Vec rhs_v, an;
+  // The viscoelastic arms: their number, dP/dx and P - w at the last evaluation
+  int m = 0;
+  Vec pd, lag;
 
   static pin::JointModel component(int type);
   static void build(const Tree& tr, pin::Model& out);
@@ -46,6 +49,9 @@ struct NeckCore::Impl {
   double activation(double t);
   // StopLawEvaluator (stop law + preload) at y = [x; x'] into out (n,).
   void stop(const Vec& y, Vec& out) const;
+  // NeckSystem._arm: each arm's P = k1 e x, dP/dx (pd) and P - w (lag; 0 when y holds no w),
+  // and its force -g1 (P - w) added to out.
+  void arms(const Vec& y, Vec& out);
   // stop_force_derivatives (diagonal): dF/dx, dF/dx'.
   void stop_derivatives(const Vec& y, Vec& dq, Vec& dv) const;
   // MuscleForces._state and _drive: adds J_w^T M to tau; with gram, the derivative data.

@@ -51,6 +51,8 @@ void NeckCore::Impl::newton_data(double t, const Vec& y) {
   Vec dfq(n), dfv(n);
   stop_derivatives(y, dfq, dfv);
   stop(y, ftau);
+  arms(y, ftau);
+  for (int k = 0; k < m; ++k) dfq[spec.visco_index[k]] -= spec.visco_g[k] * pd[k];
   Mat gram = Mat::Zero(n, n);
   if (spec.muscles) {
     Vec unused = Vec::Zero(n);
@@ -58,7 +60,7 @@ void NeckCore::Impl::newton_data(double t, const Vec& y) {
   }
   neck_accelerations(y, an);
   q.tail(n) = y.head(n);
-  v.tail(n) = y.tail(n);
+  v.tail(n) = y.segment(n, n);
   Vec acc(model.nv);
   for (int k = 0; k < 6; ++k) acc[k] = ts[13 + k];
   acc.tail(n) = an;
@@ -79,28 +81,60 @@ void NeckCore::newton_data(double t, const Vec& y) { p_->newton_data(t, y); }
 
 Mat NeckCore::jacobian(double t, const Vec& y) {
   p_->newton_data(t, y);
-  const int n = p_->n;
-  const Eigen::PartialPivLU<Mat> llt(p_->M);
-  Mat out = Mat::Zero(2 * n, 2 * n);
-  out.topRightCorner(n, n).setIdentity();
-  out.bottomLeftCorner(n, n) = llt.solve(p_->Dq);
-  out.bottomRightCorner(n, n) = llt.solve(p_->Dv);
+  const Impl& p = *p_;
+  const int n = p.n, m = p.m;
+  const Eigen::PartialPivLU<Mat> llt(p.M);
+  Mat out = Mat::Zero(2 * n + m, 2 * n + m);
+  out.block(0, n, n, n).setIdentity();
+  out.block(n, 0, n, n) = llt.solve(p.Dq);
+  out.block(n, n, n, n) = llt.solve(p.Dv);
+  if (m > 0) {
+    Mat e = Mat::Zero(n, m);  // d tau / d w = g1
+    for (int k = 0; k < m; ++k) {
+      const int i = p.spec.visco_index[k];
+      const double tau1 = p.spec.visco_tau[k];
+      e(i, k) = p.spec.visco_g[k];
+      out(2 * n + k, i) = p.pd[k] / tau1;
+      out(2 * n + k, 2 * n + k) = -1.0 / tau1;
+    }
+    out.block(n, 2 * n, n, m) = llt.solve(e);
+  }
   return out;
 }
 
 void NeckCore::factor(double c) {
-  p_->c = c;
-  p_->lu.compute(p_->M - c * p_->Dv - (c * c) * p_->Dq);
+  Impl& p = *p_;
+  p.c = c;
+  if (p.m == 0) {
+    p.lu.compute(p.M - c * p.Dv - (c * c) * p.Dq);
+    return;
+  }
+  // The arms' rows x_w = (tau1 b_w + c dP/dx x_q) / (tau1 + c) put into the velocity rows
+  p.Dqt = p.Dq;
+  for (int k = 0; k < p.m; ++k) {
+    const int i = p.spec.visco_index[k];
+    p.Dqt(i, i) += p.spec.visco_g[k] * p.pd[k] * c / (p.spec.visco_tau[k] + c);
+  }
+  p.lu.compute(p.M - c * p.Dv - (c * c) * p.Dqt);
 }
 
 void NeckCore::solve(const Vec& b, Vec& x) {
-  const int n = p_->n;
-  const double c = p_->c;
-  x.resize(2 * n);
-  p_->rhs_v.noalias() = p_->M * b.tail(n);
-  p_->rhs_v.noalias() += c * (p_->Dq * b.head(n));
-  x.tail(n) = p_->lu.solve(p_->rhs_v);
-  x.head(n) = b.head(n) + c * x.tail(n);
+  Impl& p = *p_;
+  const int n = p.n, m = p.m;
+  const double c = p.c;
+  x.resize(2 * n + m);
+  p.rhs_v.noalias() = p.M * b.segment(n, n);
+  p.rhs_v.noalias() += c * ((m > 0 ? p.Dqt : p.Dq) * b.head(n));
+  for (int k = 0; k < m; ++k) {
+    const double tau1 = p.spec.visco_tau[k];
+    p.rhs_v[p.spec.visco_index[k]] += c * tau1 / (tau1 + c) * p.spec.visco_g[k] * b[2 * n + k];
+  }
+  x.segment(n, n) = p.lu.solve(p.rhs_v);
+  x.head(n) = b.head(n) + c * x.segment(n, n);
+  for (int k = 0; k < m; ++k) {
+    const double tau1 = p.spec.visco_tau[k];
+    x[2 * n + k] = (tau1 * b[2 * n + k] + c * p.pd[k] * x[p.spec.visco_index[k]]) / (tau1 + c);
+  }
 }
 
 }  // namespace pinneck

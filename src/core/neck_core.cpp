@@ -96,6 +96,9 @@ NeckCore::Impl::Impl(const Spec& s, const Motion& m) : spec(s), motion(m) {
   Dv = Mat::Zero(n, n);
   rhs_v = Vec::Zero(n);
   an = Vec::Zero(n);
+  this->m = static_cast<int>(s.visco_index.size());  // (m: the motion here)
+  pd = Vec::Zero(this->m);
+  lag = Vec::Zero(this->m);
 }
 
 // Activation.__call__: the tone for t <= 0, else np.interp(t, act_t, act_a) (numpy's
@@ -176,12 +179,35 @@ void NeckCore::Impl::stop(const Vec& y, Vec& out) const {
   }
 }
 
+// NeckSystem._arm (pinneck.physics.tissue.visco): P = k1 e x on the loading curve, dP/dx,
+// P - w, and the arm's force -g1 (P - w).
+void NeckCore::Impl::arms(const Vec& y, Vec& out) {
+  if (m == 0) return;
+  const Mat& t = spec.stop;
+  const bool has_w = y.size() >= 2 * n + m;
+  for (int k = 0; k < m; ++k) {
+    const int i = spec.visco_index[k];
+    const double x = y[i] - spec.q0[i];
+    double e = 0.0, slope = 0.0;
+    if (x > t(5, i)) {
+      e = x - t(5, i);
+      slope = 1.0;
+    } else if (x < t(4, i)) {
+      e = t(4, i) - x;
+      slope = -1.0;
+    }
+    pd[k] = t(1, i) * (e + slope * x);
+    lag[k] = has_w ? t(1, i) * e * x - y[2 * n + k] : 0.0;
+    out[i] -= spec.visco_g[k] * lag[k];
+  }
+}
+
 // MuscleForces._state and _drive: adds J_w^T M to tau; with gram, the derivative data;
 // everything scaled by the activation a(torso_t) (NeckSystem.jacobian).
 void NeckCore::Impl::muscles(const Vec& y, Vec& out, Mat* gram,
                              Eigen::Vector3d* moment) {
   q.tail(n) = y.head(n);
-  v.tail(n) = y.tail(n);
+  v.tail(n) = y.segment(n, n);
   pin::computeJointJacobians(model, mdata, q);
   Eigen::Matrix<double, 3, Eigen::Dynamic> jac = mdata.J.bottomRows<3>();
   for (Eigen::Index k = 0; k < spec.off.size(); ++k) jac.col(spec.off[k]).setZero();
@@ -251,14 +277,14 @@ void NeckCore::Impl::aba_sweep(const pin::Model& m, pin::Data& d, const Vec& qq,
 void NeckCore::Impl::neck_accelerations(const Vec& y, Eigen::Ref<Vec> out) {
   if (!rotating) {
     fq = y.head(n);
-    fv = y.tail(n);
+    fv = y.segment(n, n);
     const Eigen::Quaterniond quat(ts[6], ts[3], ts[4], ts[5]);
     aba_sweep(fixed, fdata, fq, fv, ftau, false, quat.toRotationMatrix());
     out = fdata.ddq;
     return;
   }
   q.tail(n) = y.head(n);
-  v.tail(n) = y.tail(n);
+  v.tail(n) = y.segment(n, n);
   tau.tail(n) = ftau;
   tau.head<6>().setZero();
   aba_sweep(model, data, q, v, tau, true, Eigen::Matrix3d::Identity());
@@ -268,6 +294,7 @@ void NeckCore::Impl::neck_accelerations(const Vec& y, Eigen::Ref<Vec> out) {
 void NeckCore::Impl::accelerations(double t, const Vec& y, Eigen::Ref<Vec> out) {
   load_torso(t);
   stop(y, ftau);
+  arms(y, ftau);
   neck_accelerations(y, out);
 }
 
@@ -278,11 +305,15 @@ NeckCore::~NeckCore() = default;
 
 int NeckCore::n() const { return p_->n; }
 
+int NeckCore::m() const { return p_->m; }
+
 void NeckCore::rhs(double t, const Vec& y, Vec& f) {
   const int n = p_->n;
-  f.resize(2 * n);
-  f.head(n) = y.tail(n);
-  p_->accelerations(t, y, f.tail(n));
+  const int m = p_->m;
+  f.resize(2 * n + m);
+  f.head(n) = y.segment(n, n);
+  p_->accelerations(t, y, f.segment(n, n));
+  if (m > 0) f.tail(m) = p_->lag.cwiseQuotient(p_->spec.visco_tau);
 }
 
 void NeckCore::accelerations(double t, const Vec& y, Eigen::Ref<Vec> a) {
@@ -292,6 +323,7 @@ void NeckCore::accelerations(double t, const Vec& y, Eigen::Ref<Vec> a) {
 void NeckCore::tissue_forces(const Vec& y, Vec& tau) {
   tau.resize(p_->n);
   p_->stop(y, tau);
+  p_->arms(y, tau);
 }
 
 void NeckCore::muscle_forces(double t, const Vec& y, Vec& tau) {
@@ -318,7 +350,7 @@ void NeckCore::torso(double t, double* out) { p_->motion.state(t, out); }
 
 void NeckCore::timings(double t, const Vec& y, int reps, double& rhs_us, double& aba_us) {
   using clock = std::chrono::steady_clock;
-  Vec f(2 * p_->n);
+  Vec f(2 * p_->n + p_->m);
   rhs(t, y, f);
   auto start = clock::now();
   for (int k = 0; k < reps; ++k) {
@@ -328,7 +360,7 @@ void NeckCore::timings(double t, const Vec& y, int reps, double& rhs_us, double&
   rhs_us = std::chrono::duration<double, std::micro>(clock::now() - start).count() / reps;
   Impl& p = *p_;
   p.q.tail(p.n) = y.head(p.n);
-  p.v.tail(p.n) = y.tail(p.n);
+  p.v.tail(p.n) = y.segment(p.n, p.n);
   start = clock::now();
   for (int k = 0; k < reps; ++k) pin::aba(p.model, p.data, p.q, p.v, p.tau, pin::Convention::LOCAL);
   aba_us = std::chrono::duration<double, std::micro>(clock::now() - start).count() / reps;

@@ -87,6 +87,11 @@ struct Spec {
   // values [-]) interpolated as np.interp, the tone for t <= 0; empty: a(t) = 1.
   Vec act_t, act_a;
   double tone = 1.0;
+  // The stops' viscoelastic arms (pinneck.physics.tissue.visco.ViscoArrays): the coordinate of
+  // each (m), its relaxation strength g1 [-] and time tau1 [s]. Each adds a state w [N m or N]
+  // after [q; v]: y = [q; v; w]. Empty: no arm, y = [q; v].
+  IVec visco_index;
+  Vec visco_g, visco_tau;
 };
 
 class NeckCore {
@@ -97,20 +102,24 @@ class NeckCore {
   NeckCore& operator=(const NeckCore&) = delete;
 
   int n() const;
-  // dy/dt = [v; a] at (t, y = [q; v]).
+  // Number of viscoelastic arm states after [q; v] (0: none).
+  int m() const;
+  // dy/dt = [v; a; (P - w) / tau1] at (t, y = [q; v; w]) (no w without arms).
   void rhs(double t, const Vec& y, Vec& f);
   // Neck accelerations a(t, q, v), shape (n,).
   void accelerations(double t, const Vec& y, Eigen::Ref<Vec> a);
-  // Tissue forces (stop law + preload) and muscle forces, shape (n,).
+  // Tissue forces (stop law + preload + arms; relaxed arms if y holds no w) and muscle
+  // forces, shape (n,).
   void tissue_forces(const Vec& y, Vec& tau);
   void muscle_forces(double t, const Vec& y, Vec& tau);
   // The muscles' activation a(t) [-] (Activation.__call__; 1 without one).
   double activation(double t);
   // The Newton data at (t, y): M, Dq = d(tau - RNEA)/dq, Dv (each n x n).
   void newton_data(double t, const Vec& y);
-  // The full Jacobian df/dy (2n x 2n), from newton_data.
+  // The full Jacobian df/dy (2n + m square), from newton_data.
   Mat jacobian(double t, const Vec& y);
-  // Factor the Newton matrix of (I - c J) in its second-order form M - c Dv - c^2 Dq.
+  // Factor the Newton matrix of (I - c J) in its second-order form M - c Dv - c^2 Dq (the
+  // arms' states eliminated: Dq gains g1 dP/dx c / (tau1 + c) on their coordinates).
   void factor(double c);
   // x = (I - c J)^-1 b for the c of the last factor().
   void solve(const Vec& b, Vec& x);

@@ -49,7 +49,7 @@ _UNLOADING = {"zero": 0, "smooth_zero": 1, "elastic": 2}
 KNOWN_ATTRIBUTES = frozenset({
     "neck", "tissue", "motion", "dynamics", "params", "unloading", "n", "preload", "muscles",
     "nfev", "_limits", "_names", "_torso_values", "_t_torso", "_motion_of_cache", "_stop",
-    "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift", "activation"})
+    "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift", "activation", "_visco"})
 #: Attributes of a NeckSystem that switch a feature the core does not have on when not None.
 OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.physics.contact) are not compiled"}
 #: Fields of IntegrationOptions the core knows.
@@ -269,9 +269,14 @@ def build(system: NeckSystem, *, translation_limit: float = 0.05,
                 np.zeros(0, dtype=np.int32))
     limits = np.where(system._limits > 0.5, translation_limit, rotation_limit).astype(float)
     q0 = np.zeros(n) if system.q0 is None else np.asarray(system.q0, dtype=float)
+    va = system.visco  # the stops' viscoelastic arms (pinneck.physics.tissue.visco)
+    visco = ((np.zeros(0, dtype=np.int32), np.zeros(0), np.zeros(0)) if va is None else
+             (va.index.astype(np.int32), np.asarray(va.g1, dtype=float),
+              np.asarray(va.tau1, dtype=float)))
     return module.Core(tree, chain_tree, np.asarray(chain.gravity.linear, dtype=float), table, band,
                        _UNLOADING[system.unloading.value], *args, limits, q0,
-                       *_activation_table(system, t_end), _motion(module, system.motion))
+                       *_activation_table(system, t_end), *visco,
+                       _motion(module, system.motion))
 
 
 def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
@@ -283,7 +288,7 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
         system: A system :func:`unsupported` accepts (its ``nfev`` is not counted).
         options: Integration options (rtol, atol, max_step, t_end, divergence limits).
         t_eval: Output times [s], increasing, from 0.
-        y0: Initial state, shape (2n,).
+        y0: Initial state, shape (2n + m,) (m: the viscoelastic arms' states).
         progress: Called with the time reached [s], about 50 times in a run (then the loop
             returns to Python between chunks); None: one call into C++ for the whole run.
         budget: A :class:`pinneck.checks.run.RunBudget`, told of every step (between

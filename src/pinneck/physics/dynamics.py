@@ -244,7 +244,8 @@ class HybridDynamics:
 
     def acceleration_jacobians(self, torso: TorsoState, qn: np.ndarray, vn: np.ndarray,
                                an: np.ndarray, dtau_dq: np.ndarray,
-                               dtau_dv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                               dtau_dv: np.ndarray, *, extra: np.ndarray | None = None
+                               ) -> tuple[np.ndarray, ...]:
         """Partial derivatives of the neck accelerations, each of shape (n, n).
 
         With the torso's acceleration prescribed, RNEA(q, v, a) = tau gives
@@ -258,6 +259,8 @@ class HybridDynamics:
             an: Neck accelerations at (qn, vn), shape (n,).
             dtau_dq: d(tissue force)/dq_n, shape (n,) (diagonal) or (n, n).
             dtau_dv: d(tissue force)/dv_n, shape (n,) (diagonal) or (n, n).
+            extra: d(generalized force)/d(other states), shape (n, m): then a third block,
+                M_nn^-1 extra, is returned (the viscoelastic arms' states).
         """
         self._load(torso, qn, vn)
         acc = np.concatenate([torso.a, an])
@@ -269,8 +272,11 @@ class HybridDynamics:
         dv = -data.dtau_dv[6:, 6:]
         dq = dq + (np.diag(dtau_dq) if np.ndim(dtau_dq) == 1 else dtau_dq)
         dv = dv + (np.diag(dtau_dv) if np.ndim(dtau_dv) == 1 else dtau_dv)
-        sol = np.linalg.solve(mass, np.hstack([dq, dv]))
-        return sol[:, : self.n], sol[:, self.n:]
+        blocks = [dq, dv] if extra is None else [dq, dv, extra]
+        sol = np.linalg.solve(mass, np.hstack(blocks))
+        if extra is None:
+            return sol[:, : self.n], sol[:, self.n:]
+        return sol[:, : self.n], sol[:, self.n:2 * self.n], sol[:, 2 * self.n:]
 
     def static_load(self, qn: np.ndarray | None = None,
                     torso_q: np.ndarray | None = None) -> np.ndarray:

@@ -36,6 +36,7 @@ from pinneck.physics.options import IMPLICIT, METHODS, IntegrationOptions, outpu
 from pinneck.physics.progress import ProgressBar
 from pinneck.physics.tissue import TissueSet, stop_force, stop_force_derivatives
 from pinneck.physics.tissue.law import StopLawEvaluator
+from pinneck.physics.tissue.visco import ViscoArrays, stop_moment, visco_arrays
 
 if TYPE_CHECKING:  # pragma: no cover
     from pinneck.physics.contact import ContactModel, ContactSetup
@@ -98,6 +99,37 @@ class NeckSystem:
         #: Head contacts (:mod:`pinneck.physics.contact`), set by ``ContactModel(system, setup)``:
         #: the state grows by their memories and every evaluation goes through them (Python only).
         self.contacts: ContactModel | None = None
+        self._visco: tuple[int, ViscoArrays | None] = (0, None)
+
+    @property
+    def visco(self) -> ViscoArrays | None:
+        """The stops' viscoelastic arms (:mod:`pinneck.physics.tissue.visco`), None: none.
+
+        Each arm adds one state, its relaxed stop moment w: the state is y = [q_n; v_n; w]
+        (then the contacts' memories, which cannot be combined with arms).
+        """
+        key = id(self.params)
+        if self._visco[0] != key:
+            p = self.params
+            self._visco = (key, visco_arrays(p.k1, p.xmin, p.xmax, p.g1, p.tau1))
+        return self._visco[1]
+
+    @property
+    def m(self) -> int:
+        """Number of viscoelastic arm states after [q_n; v_n] (0 without arms)."""
+        va = self.visco
+        return 0 if va is None else va.m
+
+    def _arm(self, qn: np.ndarray, w: np.ndarray | None
+             ) -> tuple[ViscoArrays, np.ndarray, np.ndarray, np.ndarray] | None:
+        """The arms' (arrays, P - w, dP/dx, force) at qn (w None: relaxed, w = P)."""
+        va = self.visco
+        if va is None:
+            return None
+        x = qn[va.index] if self.q0 is None else qn[va.index] - self.q0[va.index]
+        p, dp = stop_moment(x, va)
+        lag = np.zeros(va.m) if w is None else p - w[:va.m]
+        return va, lag, dp, -va.g1 * lag
 
     def _stop_law(self) -> StopLawEvaluator:
         """The stop-law evaluator, rebuilt if params, unloading or preload were replaced."""
@@ -111,10 +143,18 @@ class NeckSystem:
     def _limit_of(component: str) -> float:
         return 0.0 if component.startswith("r") else 1.0
 
-    def tissue_forces(self, qn: np.ndarray, vn: np.ndarray) -> np.ndarray:
-        """Generalized tissue forces (stop law + preload), shape (n,) [N, N·m]."""
+    def tissue_forces(self, qn: np.ndarray, vn: np.ndarray,
+                      w: np.ndarray | None = None) -> np.ndarray:
+        """Generalized tissue forces (stop law + preload + arms), shape (n,) [N, N·m].
+
+        ``w``: the viscoelastic arms' states, shape (m,) (None: relaxed arms, no arm force).
+        """
         x = qn if self.q0 is None else qn - self.q0
-        return stop_force(x, vn, self.params, self.unloading) + self.preload
+        out = stop_force(x, vn, self.params, self.unloading) + self.preload
+        arm = self._arm(qn, w)
+        if arm is not None:
+            out[arm[0].index] += arm[3]
+        return out
 
     def torso_state(self, t: float, y: np.ndarray) -> TorsoState:
         """The torso's state at time t for the state y (a seat may carry it: contacts)."""
@@ -146,7 +186,7 @@ class NeckSystem:
                                                if extra is None else extra)
         return self.dynamics.accelerations(
             self.motion.state(t), qn, vn,
-            self.tissue_forces(qn, vn) + self.muscle_forces(t, qn, vn))
+            self.tissue_forces(qn, vn, extra) + self.muscle_forces(t, qn, vn))
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
         """solve_ivp right-hand side: dy/dt = [v_n, a_n].
@@ -171,13 +211,20 @@ class NeckSystem:
         stop = self._stop
         if stop is None or key != self._stop_key:
             stop = self._stop_law()
+        arm = self._arm(y[:n], y[2 * n:])
+        if arm is not None:  # [q; v; w]: the stop law sees [q; v] only
+            y, w = y[:2 * n], y[2 * n:]
         tau = stop(y if self._shift is None else y - self._shift, out=self._tau)
+        if arm is not None:
+            tau[arm[0].index] += arm[3]
         if self.muscles is not None:
             mus = self.muscles.forces(*self._torso_qv, y[:n], y[n:])
             tau += mus if self.activation is None else self.activation(t) * mus
-        out = np.empty(2 * n)
+        out = np.empty(2 * n + (0 if arm is None else arm[0].m))
         out[:n] = y[n:]
-        out[n:] = self.dynamics.fast_accelerations(self._torso_values, y[:n], y[n:], tau)
+        out[n:2 * n] = self.dynamics.fast_accelerations(self._torso_values, y[:n], y[n:], tau)
+        if arm is not None:
+            out[2 * n:] = arm[1] / arm[0].tau1
         return out
 
     def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
@@ -186,11 +233,15 @@ class NeckSystem:
             return self.contacts.jacobian(t, y)
         n = self.n
         qn = y[:n]
-        vn = y[n:]
+        vn = y[n:2 * n]
         torso = self.motion.state(t)
         dfq, dfv = stop_force_derivatives(qn if self.q0 is None else qn - self.q0, vn,
                                           self.params, self.unloading)
-        tau = self.tissue_forces(qn, vn)
+        arm = self._arm(qn, y[2 * n:])
+        tau = self.tissue_forces(qn, vn, None if arm is None else y[2 * n:])
+        if arm is not None:  # dF_arm/dx = -g1 dP/dx
+            dfq = dfq.copy()
+            dfq[arm[0].index] += -arm[0].g1 * arm[2]
         if self.muscles is not None:
             tm, dmq, dmv = self.muscles.derivatives(torso.q, torso.v, qn, vn)
             if self.activation is not None:
@@ -199,11 +250,25 @@ class NeckSystem:
             tau = tau + tm
             dfq, dfv = np.diag(dfq) + dmq, np.diag(dfv) + dmv
         an = self.dynamics.accelerations(torso, qn, vn, tau)
-        daq, dav = self.dynamics.acceleration_jacobians(torso, qn, vn, an, dfq, dfv)
-        jac = np.zeros((2 * n, 2 * n))
-        jac[:n, n:] = np.eye(n)
-        jac[n:, :n] = daq
-        jac[n:, n:] = dav
+        if arm is None:
+            daq, dav = self.dynamics.acceleration_jacobians(torso, qn, vn, an, dfq, dfv)
+            jac = np.zeros((2 * n, 2 * n))
+            jac[:n, n:] = np.eye(n)
+            jac[n:, :n] = daq
+            jac[n:, n:] = dav
+            return jac
+        va, m = arm[0], arm[0].m
+        dtau_dw = np.zeros((n, m))  # dF_arm/dw = +g1
+        dtau_dw[va.index, np.arange(m)] = va.g1
+        daq, dav, daw = self.dynamics.acceleration_jacobians(torso, qn, vn, an, dfq, dfv,
+                                                             extra=dtau_dw)
+        jac = np.zeros((2 * n + m, 2 * n + m))
+        jac[:n, n:2 * n] = np.eye(n)
+        jac[n:2 * n, :n] = daq
+        jac[n:2 * n, n:2 * n] = dav
+        jac[n:2 * n, 2 * n:] = daw
+        jac[2 * n + np.arange(m), va.index] = arm[2] / va.tau1  # d(dw/dt)/dx = P'/tau1
+        jac[2 * n + np.arange(m), 2 * n + np.arange(m)] = -1.0 / va.tau1
         return jac
 
     def worst_joint(self, y: np.ndarray, opts: IntegrationOptions) -> tuple[str, float]:
@@ -277,6 +342,14 @@ def simulate(
             raise InputError("simulate", "initial_velocity", f"shape {v0.shape}",
                              f"a finite array of shape ({n},)")
         y0[n:] = v0
+    va = system.visco
+    if va is not None:  # the arms start relaxed at the start posture: w = P(x0)
+        if contacts is not None:
+            raise InputError("simulate", "contacts", contacts.describe(),
+                             "no head contacts with a tissue set whose stops have "
+                             "viscoelastic arms (g1 > 0): not implemented together")
+        x0 = y0[va.index] - (0.0 if system.q0 is None else system.q0[va.index])
+        y0 = np.concatenate([y0, stop_moment(x0, va)[0]])
     if contacts is not None:
         from pinneck.physics.contact import ContactModel
 

@@ -74,6 +74,10 @@ class StopLawArrays:
     #: Rate band of :attr:`Unloading.SMOOTH_ZERO` per coordinate [rad/s or m/s] (None: not
     #: set; :meth:`pinneck.physics.tissue.TissueSet.arrays_for` sets it from the component kinds).
     band: np.ndarray | None = None
+    #: Viscoelastic arms (pinneck.physics.tissue.visco): relaxation strength g1 [-] and time
+    #: tau1 [s] per coordinate (None: no coordinate has an arm, the seed law alone).
+    g1: np.ndarray | None = None
+    tau1: np.ndarray | None = None
 
 
 def _smoothstep(s: np.ndarray) -> np.ndarray:

@@ -51,6 +51,9 @@ from pinneck.physics.muscles import MuscleParams, muscles_from_dict
 from pinneck.physics.tissue.law import SMOOTH_ZERO_BAND, StopLawArrays, Unloading
 
 PARAMETERS: tuple[str, ...] = ("k0", "k1", "c0", "c1", "xmin", "xmax")
+#: Optional keys of a component: its stop's viscoelastic arm (pinneck.physics.tissue.visco),
+#: g1 [-] (0: none, the default) and tau1 [s].
+VISCO_PARAMETERS: tuple[str, ...] = ("g1", "tau1")
 #: Joints of the bundled models; a tissue file may name these even if a model lacks them.
 STANDARD_JOINTS: frozenset[str] = frozenset(
     [connection_name(a.name, b.name) for a, b in zip(SEGMENTS, SEGMENTS[1:], strict=False)]
@@ -59,9 +62,14 @@ STATUSES: tuple[str, ...] = ("placeholder", "literature", "calibrated")
 #: Name of the bundled tissue set used when a scenario names none.
 DEFAULT_TISSUE = "nbdl_calibrated"
 
-_UNITS_T = {"k0": "N/m", "k1": "N/m²", "c0": "N·s/m", "c1": "N·s/m²", "xmin": "m", "xmax": "m"}
+_UNITS_T = {"k0": "N/m", "k1": "N/m²", "c0": "N·s/m", "c1": "N·s/m²", "xmin": "m", "xmax": "m",
+            "g1": "-", "tau1": "s"}
 _UNITS_R = {"k0": "N·m/rad", "k1": "N·m/rad²", "c0": "N·m·s/rad", "c1": "N·m·s/rad²",
-            "xmin": "rad", "xmax": "rad"}
+            "xmin": "rad", "xmax": "rad", "g1": "-", "tau1": "s"}
+#: Largest relaxation strength g1 [-] and time tau1 [s] of a viscoelastic arm (ligaments'
+#: instantaneous to equilibrium stiffness ratios are of order 1.5-5, their relaxation times
+#: 0.01-100 s; beyond these a value is a typo).
+MAX_VISCO = {"g1": 100.0, "tau1": 1000.0}
 
 
 def units_of(component: str, parameter: str) -> str:
@@ -80,6 +88,10 @@ class ComponentParams:
     xmin: float
     xmax: float
     source: str = ""
+    #: Viscoelastic arm (pinneck.physics.tissue.visco): relaxation strength [-], 0 = none.
+    g1: float = 0.0
+    #: Its relaxation time [s] (> 0 when g1 > 0).
+    tau1: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -128,7 +140,11 @@ class TissueSet:
         band = np.array([SMOOTH_ZERO_BAND["rotation" if k.startswith("r") else "translation"]
                          for c in model.connections for k in c.components], dtype=float)
         cols = {p: np.array([getattr(r, p) for r in rows], dtype=float) for p in PARAMETERS}
-        return StopLawArrays(**cols, band=band)
+        visco = {p: np.array([getattr(r, p) for r in rows], dtype=float)
+                 for p in VISCO_PARAMETERS}
+        if not np.any(visco["g1"] > 0.0):  # no arm: the seed law alone
+            visco = {"g1": None, "tau1": None}
+        return StopLawArrays(**cols, band=band, **visco)
 
     def to_toml(self) -> str:
         """Serialise back to the TOML format (merged joints; defaults kept)."""
@@ -163,6 +179,9 @@ def _table(header: str, comp: str, p: ComponentParams) -> list[str]:
     out = [f"[{header}]"]
     for name in PARAMETERS:
         out.append(f"{name} = {getattr(p, name)!r}  # {units_of(comp, name)}")
+    if p.g1 > 0.0:  # the viscoelastic arm, written only when there is one
+        for name in VISCO_PARAMETERS:
+            out.append(f"{name} = {getattr(p, name)!r}  # {units_of(comp, name)}")
     if p.source:
         out.append(f"source = {_toml_value(p.source)}")
     return out + [""]
@@ -180,14 +199,14 @@ def _component(source: str, key: str, comp: str, table: Any,
             if not isinstance(value, str):
                 raise InputError(source, f"{key}.source", value, "a string")
             continue
-        if name not in PARAMETERS:
+        if name not in PARAMETERS and name not in VISCO_PARAMETERS:
             raise InputError(source, f"{key}.{name}", name,
-                             "keys " + ", ".join(PARAMETERS) + " and source")
+                             "keys " + ", ".join(PARAMETERS + VISCO_PARAMETERS) + " and source")
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
                 value):
             raise InputError(source, f"{key}.{name}", value,
                              f"a finite number in {units_of(comp, name)}")
-        if name in ("k0", "k1", "c0", "c1") and value < 0:
+        if name in ("k0", "k1", "c0", "c1", "g1", "tau1") and value < 0:
             raise InputError(source, f"{key}.{name}", value,
                              f"a non-negative number in {units_of(comp, name)}")
         values[name] = float(value)
@@ -198,10 +217,20 @@ def _component(source: str, key: str, comp: str, table: Any,
                                  f"a number in {units_of(comp, name)} (missing, and no "
                                  f"[defaults.{comp}].{name})")
             values[name] = getattr(base, name)
+    for name in VISCO_PARAMETERS:  # optional: from the defaults, else no arm
+        if name not in values:
+            values[name] = getattr(base, name) if base is not None else 0.0
     src = table.get("source", base.source if base else "")
     p = ComponentParams(source=src, **values)
     if p.xmin > p.xmax:
         raise InputError(source, f"{key}.xmin", p.xmin, f"xmin <= xmax (xmax = {p.xmax})")
+    for name in VISCO_PARAMETERS:
+        if getattr(p, name) > MAX_VISCO[name]:
+            raise InputError(source, f"{key}.{name}", getattr(p, name),
+                             f"a number in [0, {MAX_VISCO[name]:g}] {units_of(comp, name)}")
+    if p.g1 > 0.0 and not p.tau1 > 0.0:
+        raise InputError(source, f"{key}.tau1", p.tau1,
+                         f"a relaxation time > 0 s when g1 > 0 (g1 = {p.g1})")
     for name in PARAMETERS:
         check_tissue_value(source, f"{key}.{name}", comp, name, getattr(p, name),
                            units_of(comp, name))
