@@ -213,7 +213,7 @@ class NeckSystem:
             stop = self._stop_law()
         arm = self._arm(y[:n], y[2 * n:])
         if arm is not None:  # [q; v; w]: the stop law sees [q; v] only
-            y, w = y[:2 * n], y[2 * n:]
+            y = y[:2 * n]
         tau = stop(y if self._shift is None else y - self._shift, out=self._tau)
         if arm is not None:
             tau[arm[0].index] += arm[3]

@@ -48,27 +48,31 @@ class Parameter:
 #: rx_stiffen 3 and shear_y_k1 8e6 N/m² (probes over the whole catalogue, docs/validation.md
 #: "Calibration over the catalogue": Kang side kinematics 0.86 and base loads 0.67 against
 #: 0.68 and 0.52 with the assumed 2e8 N/m²; Nightingale 37 of 42 moments against 31 at
-#: ry_stiffen 8.46; the 8 g head's oscillation after 130 ms damped by upper_c0).
+#: ry_stiffen 8.46; the 8 g head's oscillation after 130 ms damped by upper_c0). Run 21 starts
+#: at run 20's best (to 4 digits) with the translations' damping shear_c0 2000 N·s/m and
+#: axial_c0 5000 N·s/m (ten times the assumed values; one-at-a-time probes, docs/validation.md
+#: "The 8 g angular acceleration: the head's translational mode"): the NBDL 8 g angular
+#: acceleration 0.637 -> 0.708) and the stops' viscoelastic arm off (ry_g1 0).
 DYNAMIC: tuple[Parameter, ...] = (
     Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
-    Parameter("ry_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad", "ry damping inside the range"),
-    Parameter("ry_c1", 1.0, 5000.0, 1362.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
-    Parameter("ry_stiffen", 0.5, 30.0, 3.0, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
+    Parameter("ry_c0", 0.5, 150.0, 5.69, True, "N·m·s/rad", "ry damping inside the range"),
+    Parameter("ry_c1", 1.0, 5000.0, 1284.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
+    Parameter("ry_stiffen", 0.5, 30.0, 2.438, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
     Parameter("t1_scale", 0.2, 10.0, 7.846, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
-    Parameter("upper_k0", 0.05, 40.0, 1.329, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
-    Parameter("upper_c0", 0.5, 150.0, 10.0, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("upper_k0", 0.05, 40.0, 2.408, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 8.8, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
     Parameter("muscle_kp", 10.0, 5000.0, 118.5, True, "N·m/rad", "muscles: head-in-space gain"),
-    Parameter("muscle_kd", 0.5, 100.0, 12.81, True, "N·m·s/rad", "muscles: head rate gain"),
-    Parameter("muscle_max", 5.0, 100.0, 26.0, True, "N·m",
+    Parameter("muscle_kd", 0.5, 100.0, 11.57, True, "N·m·s/rad", "muscles: head rate gain"),
+    Parameter("muscle_max", 5.0, 100.0, 26.11, True, "N·m",
               "muscles: strength at full activation"),
     Parameter("shear_k1", 1.0e6, 1.0e9, 5.896e7, True, "N/m²",
               "x (antero-posterior) shear stiffening beyond ±1 mm, every joint"),
     Parameter("upper_ext", 0.75, 1.0, 0.7791, False, "-",
               "C0-C1 and C1-C2 extension stop (xmin) x this: Panjabi's upper-cervical "
               "extension is 1.7 x Nightingale's OC-C2 at -1 N·m"),
-    Parameter("muscle_tone", 0.05, 1.0, 0.5, True, "-",
+    Parameter("muscle_tone", 0.05, 1.0, 0.5137, True, "-",
               "muscles: activation before the reflex (pinneck.physics.activation)"),
-    Parameter("muscle_aref", 5.0, 500.0, 100.0, True, "m/s²",
+    Parameter("muscle_aref", 5.0, 500.0, 150.6, True, "m/s²",
               "muscles: pulse acceleration exciting the reflex to tanh(1) of its range"),
     Parameter("rx_stiffen", 0.5, 30.0, 3.0, True, "-",
               "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
@@ -79,6 +83,15 @@ DYNAMIC: tuple[Parameter, ...] = (
               "(ry_c0, upper_c0: the passive tissue's; pinneck.physics.muscle_damping)"),
     Parameter("lateral_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad",
               "rx, rz damping inside the range (absent: as ry, ry_c0 + muscle_c0)"),
+    Parameter("shear_c0", 20.0, 2.0e4, 2000.0, True, "N·s/m",
+              "x (antero-posterior) shear damping, every joint (c0 of x)"),
+    Parameter("axial_c0", 50.0, 5.0e4, 5000.0, True, "N·s/m",
+              "z (axial) damping, every joint (c0 of z)"),
+    Parameter("ry_g1", 0.0, 10.0, 0.0, False, "-",
+              "every ry stop's viscoelastic arm: relaxation strength g1 (0: none; "
+              "pinneck.physics.tissue.visco)"),
+    Parameter("ry_tau1", 0.003, 0.3, 0.03, True, "s",
+              "every ry stop's viscoelastic arm: relaxation time tau1"),
 )
 #: Reflex latency of the neck muscles after the sled's onset [s] (not fitted).
 REFLEX_DELAY_S = 0.07
@@ -132,6 +145,13 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     side = {"c0": x.get("lateral_c0", x["ry_c0"] + x.get("muscle_c0", 0.0)), "c1": x["ry_c1"]}
     ssrc = (f"c0 {fit_note} (lateral_c0), c1 {fit_note} (ry_c1)" if "lateral_c0" in x
             else dsrc)
+    g1 = float(x.get("ry_g1", 0.0))
+    if g1 > 0.0:  # the stops' viscoelastic arm on every ry stop (pinneck.physics.tissue.visco)
+        arm = {"g1": g1, "tau1": float(x["ry_tau1"])}
+        dsrc += (f"; viscoelastic arm g1 = {g1:.4g}, tau1 = {x['ry_tau1']:.4g} s {fit_note} "
+                 "(ry_g1, ry_tau1)")
+    else:
+        arm = {}
     joints: dict[str, dict[str, Any]] = {}
     for (joint, comp), (fit, src) in fits.items():
         upper = joint in UPPER and comp == "ry"
@@ -156,12 +176,12 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
                } if upper else {}
         dmp, dsc = (damp, dsrc) if comp == "ry" else (side, ssrc)
         joints.setdefault(joint, {})[comp] = {**vals, **dmp, "source": src + note + "; " + dsc,
-                                              **own}
+                                              **own, **(arm if comp == "ry" else {})}
     c67 = fits[(PANJABI_LEVEL_JOINTS["C6C7"], "ry")][0]
     t1 = stiffen(c67, x["ry_stiffen"] * x["t1_scale"], x["ry_k0"])
     joints["torso_c7"] = {
-        "ry": {**t1, **damp, "source": "C7-T1 not measured by Panjabi 2001: C6C7 flexion-"
-               f"extension fit with k1 x {x['ry_stiffen'] * x['t1_scale']:.4g} "
+        "ry": {**t1, **damp, **arm, "source": "C7-T1 not measured by Panjabi 2001: C6C7 "
+               f"flexion-extension fit with k1 x {x['ry_stiffen'] * x['t1_scale']:.4g} "
                f"(ry_stiffen x t1_scale, {fit_note}); {dsrc}"},
         **{c: {**joints["c7_c6"][c], "source": "C7-T1 not measured: as C6C7 ("
                + joints["c7_c6"][c]["source"] + ")"} for c in ("rx", "rz")}}
@@ -179,6 +199,16 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         "antero-posterior shear stiffness of order 60 N/mm (k0); k1, the stiffening beyond "
         f"±1 mm (not measured), {fit_note} (shear_k1); damping c0 ~0.5 of critical for a "
         "0.25 kg vertebra")
+    if "shear_c0" in x:  # the damping of the head's shear mode (docs/validation.md)
+        defaults["x"]["c0"] = x["shear_c0"]
+        defaults["x"]["source"] = defaults["x"]["source"].replace(
+            "damping c0 ~0.5 of critical for a 0.25 kg vertebra",
+            f"damping c0 {fit_note} (shear_c0: the head's shear mode on the neck)")
+    if "axial_c0" in x:
+        defaults["z"]["c0"] = x["axial_c0"]
+        defaults["z"]["source"] = defaults["z"]["source"].replace(
+            "damping ~0.5 of critical", f"damping c0 {fit_note} (axial_c0: the head's axial "
+            "mode on the neck)")
     head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
     msrc = (f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, muscle_max); "
             "flexion-extension only (the NBDL tests load no other axis)")

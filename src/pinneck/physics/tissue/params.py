@@ -140,11 +140,11 @@ class TissueSet:
         band = np.array([SMOOTH_ZERO_BAND["rotation" if k.startswith("r") else "translation"]
                          for c in model.connections for k in c.components], dtype=float)
         cols = {p: np.array([getattr(r, p) for r in rows], dtype=float) for p in PARAMETERS}
-        visco = {p: np.array([getattr(r, p) for r in rows], dtype=float)
-                 for p in VISCO_PARAMETERS}
-        if not np.any(visco["g1"] > 0.0):  # no arm: the seed law alone
-            visco = {"g1": None, "tau1": None}
-        return StopLawArrays(**cols, band=band, **visco)
+        g1 = np.array([r.g1 for r in rows], dtype=float)
+        tau1 = np.array([r.tau1 for r in rows], dtype=float)
+        if not np.any(g1 > 0.0):  # no arm: the seed law alone
+            return StopLawArrays(**cols, band=band)
+        return StopLawArrays(**cols, band=band, g1=g1, tau1=tau1)
 
     def to_toml(self) -> str:
         """Serialise back to the TOML format (merged joints; defaults kept)."""

@@ -68,8 +68,14 @@ def visco_arrays(k1: np.ndarray, xmin: np.ndarray, xmax: np.ndarray,
     """The arms of the coordinates with g1 > 0 (None when there is none).
 
     Args:
-        k1, xmin, xmax: Every coordinate's stop-law constants, shape (n,).
-        g1, tau1: Every coordinate's relaxation strength [-] and time [s], shape (n,), or None.
+        k1: Every coordinate's stop stiffening [N·m/rad² or N/m²], shape (n,).
+        xmin: Every coordinate's free range's lower end [rad or m], shape (n,).
+        xmax: Its upper end [rad or m], shape (n,).
+        g1: Every coordinate's relaxation strength [-], shape (n,), or None (no arms).
+        tau1: Every coordinate's relaxation time [s], shape (n,), or None.
+
+    Raises:
+        ValueError: An arm (g1 > 0) without a positive tau1.
     """
     if g1 is None or tau1 is None:
         return None
