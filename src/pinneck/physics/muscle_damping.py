@@ -16,6 +16,13 @@ with the muscles off (``[tissue] muscles = false``, the passive PMHS cases) the 
 the tissue's own, passive, c0. The moment is constant in time (not multiplied by the
 activation: the torso's motion is prescribed, and a time-varying c0 would be a new input of
 the compiled core). The jaw's hinge is not crossed by the neck muscles.
+
+The muscles also damp the joints' translations (``[muscles] shear_damping`` for every joint's
+x, antero-posterior shear, and ``axial_damping`` for its z, axial, both [N·s/m]): the
+muscles that span the cervical joints, mostly along the spine, are stretched by the joints'
+axial and shear motions, which a tensed muscle resists in proportion to their rate. Fitted to
+the volunteers, this damps the head's translational mode on the neck (the 8 g angular
+acceleration's oscillation, ``docs/validation.md``, "The 8 g angular acceleration (run 21)").
 """
 
 from __future__ import annotations
@@ -61,8 +68,24 @@ def with_joint_damping(params: StopLawArrays, neck: NeckModel,
     Returns:
         ``params`` itself when ``joint_damping`` is 0, else a copy with the new c0.
     """
-    if not muscles.joint_damping:
+    if not (muscles.joint_damping or muscles.shear_damping or muscles.axial_damping):
         return params
     c0 = np.array(params.c0, dtype=float, copy=True)
-    c0[damped_coordinates(neck, muscles)] += muscles.joint_damping
+    if muscles.joint_damping:
+        c0[damped_coordinates(neck, muscles)] += muscles.joint_damping
+    for comp, value in (("x", muscles.shear_damping), ("z", muscles.axial_damping)):
+        if value:
+            c0[translation_coordinates(neck, comp)] += value
     return replace(params, c0=c0)
+
+
+def translation_coordinates(neck: NeckModel, component: str) -> np.ndarray:
+    """Indices into the neck velocity vector of a translation of every torso-head joint.
+
+    Args:
+        neck: The model.
+        component: ``x`` (antero-posterior shear) or ``z`` (axial).
+    """
+    on_path = set(head_path(neck))
+    return np.array([c.v_slice.start + i for c in neck.connections if c.name in on_path
+                     for i, k in enumerate(c.components) if k == component], dtype=int)

@@ -55,8 +55,10 @@ from pinneck.physics.activation import ActivationParams, activation_from_dict
 AXES: tuple[str, ...] = ("x", "y", "z")
 #: Keys of a ``[muscles]`` table.
 KEYS: tuple[str, ...] = ("kp", "kd", "max_moment", "axes", "source", "activation",
-                         "joint_damping")
+                         "joint_damping", "shear_damping", "axial_damping")
 _UNITS = {"kp": "N·m/rad", "kd": "N·m·s/rad", "max_moment": "N·m"}
+#: Optional keys: the damping the tensed muscles add to every joint's translations [N·s/m].
+_DAMPING = {"shear_damping": "x", "axial_damping": "z"}
 
 
 @dataclass(frozen=True)
@@ -73,6 +75,9 @@ class MuscleParams:
             by a(t); None: always fully active (a = 1).
         joint_damping: Damping the muscles add to every joint they cross, about their axes
             [N·m·s/rad] (>= 0; 0: none; :mod:`pinneck.physics.muscle_damping`).
+        shear_damping: Damping the muscles add to every joint's x (antero-posterior shear)
+            translation [N·s/m] (>= 0; 0: none; :mod:`pinneck.physics.muscle_damping`).
+        axial_damping: The same for every joint's z (axial) translation [N·s/m].
     """
 
     kp: float
@@ -82,6 +87,8 @@ class MuscleParams:
     source: str = ""
     activation: ActivationParams | None = None
     joint_damping: float = 0.0
+    shear_damping: float = 0.0
+    axial_damping: float = 0.0
 
     def to_toml(self) -> list[str]:
         """Lines of the ``[muscles]`` table."""
@@ -91,6 +98,7 @@ class MuscleParams:
                 f"max_moment = {self.max_moment!r}  # N·m", f"axes = [{axes}]",
                 *([f"joint_damping = {self.joint_damping!r}  # N·m·s/rad"]
                   if self.joint_damping else []),
+                *(f"{k} = {getattr(self, k)!r}  # N·s/m" for k in _DAMPING if getattr(self, k)),
                 f'source = "{src}"', "",
                 *(self.activation.to_toml() if self.activation is not None else [])]
 
@@ -126,8 +134,11 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
                                   table.get("joint_damping", 0.0), lo=0.0,
                                   hi=MAX_MUSCLE["joint_damping"], unit="N·m·s/rad",
                                   why="0: none; see docs/tissue.md")
+    translations = {key: float(values_check.number(
+        source, f"muscles.{key}", table.get(key, 0.0), lo=0.0, hi=MAX_MUSCLE[key],
+        unit="N·s/m", why="0: none; see docs/tissue.md")) for key in _DAMPING}
     return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src,
-                        act, float(damping))
+                        act, float(damping), **translations)
 
 
 class MuscleForces:

@@ -49,10 +49,12 @@ class Parameter:
 #: "Calibration over the catalogue": Kang side kinematics 0.86 and base loads 0.67 against
 #: 0.68 and 0.52 with the assumed 2e8 N/m²; Nightingale 37 of 42 moments against 31 at
 #: ry_stiffen 8.46; the 8 g head's oscillation after 130 ms damped by upper_c0). Run 21 starts
-#: at run 20's best (to 4 digits) with the translations' damping shear_c0 2000 N·s/m and
-#: axial_c0 5000 N·s/m (ten times the assumed values; one-at-a-time probes, docs/validation.md
-#: "The 8 g angular acceleration: the head's translational mode"): the NBDL 8 g angular
-#: acceleration 0.637 -> 0.708) and the stops' viscoelastic arm off (ry_g1 0).
+#: at run 20's best (to 4 digits) with the tensed muscles' damping of the joints' translations
+#: muscle_shear_c 1800 N·s/m and muscle_axial_c 4500 N·s/m (with the tissue's 200 and 500: ten
+#: times the assumed damping; one-at-a-time probes, docs/validation.md "The 8 g angular
+#: acceleration (run 21)": the NBDL 8 g angular acceleration 0.637 -> 0.708), muscle_aref
+#: 250 m/s² (a probe: the 8 g head rotation 0.849 -> 0.859) and the stops' viscoelastic arm
+#: off (ry_g1 0).
 DYNAMIC: tuple[Parameter, ...] = (
     Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
     Parameter("ry_c0", 0.5, 150.0, 5.69, True, "N·m·s/rad", "ry damping inside the range"),
@@ -72,7 +74,7 @@ DYNAMIC: tuple[Parameter, ...] = (
               "extension is 1.7 x Nightingale's OC-C2 at -1 N·m"),
     Parameter("muscle_tone", 0.05, 1.0, 0.5137, True, "-",
               "muscles: activation before the reflex (pinneck.physics.activation)"),
-    Parameter("muscle_aref", 5.0, 500.0, 150.6, True, "m/s²",
+    Parameter("muscle_aref", 5.0, 500.0, 250.0, True, "m/s²",
               "muscles: pulse acceleration exciting the reflex to tanh(1) of its range"),
     Parameter("rx_stiffen", 0.5, 30.0, 3.0, True, "-",
               "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
@@ -83,10 +85,14 @@ DYNAMIC: tuple[Parameter, ...] = (
               "(ry_c0, upper_c0: the passive tissue's; pinneck.physics.muscle_damping)"),
     Parameter("lateral_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad",
               "rx, rz damping inside the range (absent: as ry, ry_c0 + muscle_c0)"),
-    Parameter("shear_c0", 20.0, 2.0e4, 2000.0, True, "N·s/m",
-              "x (antero-posterior) shear damping, every joint (c0 of x)"),
-    Parameter("axial_c0", 50.0, 5.0e4, 5000.0, True, "N·s/m",
-              "z (axial) damping, every joint (c0 of z)"),
+    Parameter("shear_c0", 20.0, 2.0e4, 200.0, True, "N·s/m",
+              "x (antero-posterior) shear damping of the tissue, every joint (c0 of x)"),
+    Parameter("axial_c0", 50.0, 5.0e4, 500.0, True, "N·s/m",
+              "z (axial) damping of the tissue, every joint (c0 of z)"),
+    Parameter("muscle_shear_c", 10.0, 2.0e4, 1800.0, True, "N·s/m",
+              "muscles: damping they add to every joint's x shear when they act"),
+    Parameter("muscle_axial_c", 10.0, 5.0e4, 4500.0, True, "N·s/m",
+              "muscles: damping they add to every joint's z (axial) translation"),
     Parameter("ry_g1", 0.0, 10.0, 0.0, False, "-",
               "every ry stop's viscoelastic arm: relaxation strength g1 (0: none; "
               "pinneck.physics.tissue.visco)"),
@@ -203,12 +209,11 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         defaults["x"]["c0"] = x["shear_c0"]
         defaults["x"]["source"] = defaults["x"]["source"].replace(
             "damping c0 ~0.5 of critical for a 0.25 kg vertebra",
-            f"damping c0 {fit_note} (shear_c0: the head's shear mode on the neck)")
+            f"damping c0 {fit_note} (shear_c0)")
     if "axial_c0" in x:
         defaults["z"]["c0"] = x["axial_c0"]
         defaults["z"]["source"] = defaults["z"]["source"].replace(
-            "damping ~0.5 of critical", f"damping c0 {fit_note} (axial_c0: the head's axial "
-            "mode on the neck)")
+            "damping ~0.5 of critical", f"damping c0 {fit_note} (axial_c0)")
     head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
     msrc = (f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, muscle_max); "
             "flexion-extension only (the NBDL tests load no other axis)")
@@ -219,6 +224,12 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         muscles["source"] = msrc + (f"; joint_damping {fit_note} (muscle_c0: the c0 the muscles"
                                     " add to every joint's ry; the tissue's own c0 is the "
                                     "passive one)")
+    if "muscle_shear_c" in x:  # the tensed muscles' damping of the joints' translations
+        muscles["shear_damping"] = x["muscle_shear_c"]
+        muscles["axial_damping"] = x["muscle_axial_c"]
+        muscles["source"] += (f"; shear_damping, axial_damping {fit_note} "
+                              "(muscle_shear_c, muscle_axial_c: the damping of the head's "
+                              "translations on the neck)")
     if "muscle_tone" in x:
         muscles["activation"] = {
             "tone": x["muscle_tone"], "reference_acceleration": x["muscle_aref"],
