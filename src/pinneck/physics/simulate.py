@@ -35,8 +35,8 @@ from pinneck.physics.muscles import MuscleForces
 from pinneck.physics.options import IMPLICIT, METHODS, IntegrationOptions, output_times
 from pinneck.physics.progress import ProgressBar
 from pinneck.physics.tissue import TissueSet, stop_force, stop_force_derivatives
+from pinneck.physics.tissue.arms import ArmStates
 from pinneck.physics.tissue.law import StopLawEvaluator
-from pinneck.physics.tissue.visco import ViscoArrays, stop_moment, visco_arrays
 
 if TYPE_CHECKING:  # pragma: no cover
     from pinneck.physics.contact import ContactModel, ContactSetup
@@ -46,7 +46,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["IMPLICIT", "METHODS", "IntegrationOptions", "NeckSystem", "output_times", "simulate"]
 
 
-class NeckSystem:
+class NeckSystem(ArmStates):
     """The right-hand side f(t, y) of the neck's equations of motion.
 
     Args:
@@ -99,37 +99,8 @@ class NeckSystem:
         #: Head contacts (:mod:`pinneck.physics.contact`), set by ``ContactModel(system, setup)``:
         #: the state grows by their memories and every evaluation goes through them (Python only).
         self.contacts: ContactModel | None = None
-        self._visco: tuple[int, ViscoArrays | None] = (0, None)
-
-    @property
-    def visco(self) -> ViscoArrays | None:
-        """The stops' viscoelastic arms (:mod:`pinneck.physics.tissue.visco`), None: none.
-
-        Each arm adds one state, its relaxed stop moment w: the state is y = [q_n; v_n; w]
-        (then the contacts' memories, which cannot be combined with arms).
-        """
-        key = id(self.params)
-        if self._visco[0] != key:
-            p = self.params
-            self._visco = (key, visco_arrays(p.k1, p.xmin, p.xmax, p.g1, p.tau1))
-        return self._visco[1]
-
-    @property
-    def m(self) -> int:
-        """Number of viscoelastic arm states after [q_n; v_n] (0 without arms)."""
-        va = self.visco
-        return 0 if va is None else va.m
-
-    def _arm(self, qn: np.ndarray, w: np.ndarray | None
-             ) -> tuple[ViscoArrays, np.ndarray, np.ndarray, np.ndarray] | None:
-        """The arms' (arrays, P - w, dP/dx, force) at qn (w None: relaxed, w = P)."""
-        va = self.visco
-        if va is None:
-            return None
-        x = qn[va.index] if self.q0 is None else qn[va.index] - self.q0[va.index]
-        p, dp = stop_moment(x, va)
-        lag = np.zeros(va.m) if w is None else p - w[:va.m]
-        return va, lag, dp, -va.g1 * lag
+        #: The stops' viscoelastic arms (ArmStates: ``visco``, ``m``): y = [q_n; v_n; w].
+        self._visco = (0, None)
 
     def _stop_law(self) -> StopLawEvaluator:
         """The stop-law evaluator, rebuilt if params, unloading or preload were replaced."""
@@ -251,25 +222,13 @@ class NeckSystem:
             dfq, dfv = np.diag(dfq) + dmq, np.diag(dfv) + dmv
         an = self.dynamics.accelerations(torso, qn, vn, tau)
         if arm is None:
-            daq, dav = self.dynamics.acceleration_jacobians(torso, qn, vn, an, dfq, dfv)
-            jac = np.zeros((2 * n, 2 * n))
-            jac[:n, n:] = np.eye(n)
-            jac[n:, :n] = daq
-            jac[n:, n:] = dav
-            return jac
-        va, m = arm[0], arm[0].m
-        dtau_dw = np.zeros((n, m))  # dF_arm/dw = +g1
-        dtau_dw[va.index, np.arange(m)] = va.g1
+            return self._assemble(*self.dynamics.acceleration_jacobians(torso, qn, vn, an,
+                                                                        dfq, dfv))
+        dtau_dw = np.zeros((n, arm[0].m))  # dF_arm/dw = +g1
+        dtau_dw[arm[0].index, np.arange(arm[0].m)] = arm[0].g1
         daq, dav, daw = self.dynamics.acceleration_jacobians(torso, qn, vn, an, dfq, dfv,
                                                              extra=dtau_dw)
-        jac = np.zeros((2 * n + m, 2 * n + m))
-        jac[:n, n:2 * n] = np.eye(n)
-        jac[n:2 * n, :n] = daq
-        jac[n:2 * n, n:2 * n] = dav
-        jac[n:2 * n, 2 * n:] = daw
-        jac[2 * n + np.arange(m), va.index] = arm[2] / va.tau1  # d(dw/dt)/dx = P'/tau1
-        jac[2 * n + np.arange(m), 2 * n + np.arange(m)] = -1.0 / va.tau1
-        return jac
+        return self._assemble(daq, dav, daw, arm[2])
 
     def worst_joint(self, y: np.ndarray, opts: IntegrationOptions) -> tuple[str, float]:
         """Coordinate furthest beyond its divergence limit, and that ratio."""
@@ -342,14 +301,11 @@ def simulate(
             raise InputError("simulate", "initial_velocity", f"shape {v0.shape}",
                              f"a finite array of shape ({n},)")
         y0[n:] = v0
-    va = system.visco
-    if va is not None:  # the arms start relaxed at the start posture: w = P(x0)
+    if system.m:  # the stops' viscoelastic arms, relaxed at the start: w = P(x0)
         if contacts is not None:
-            raise InputError("simulate", "contacts", contacts.describe(),
-                             "no head contacts with a tissue set whose stops have "
-                             "viscoelastic arms (g1 > 0): not implemented together")
-        x0 = y0[va.index] - (0.0 if system.q0 is None else system.q0[va.index])
-        y0 = np.concatenate([y0, stop_moment(x0, va)[0]])
+            raise InputError("simulate", "contacts", contacts.describe(), "no head contacts "
+                             "with stops with viscoelastic arms (g1 > 0): not implemented")
+        y0 = np.concatenate([y0, system.arm_start(y0[:n])])
     if contacts is not None:
         from pinneck.physics.contact import ContactModel
 
