@@ -115,7 +115,8 @@ def _run(args: argparse.Namespace) -> int:
     header = ("# Tissue set written by `pinneck calibrate` (see [provenance] and "
               "docs/validation.md).\n# Units: translations k0 N/m, k1 N/m^2, c0 N s/m, "
               "c1 N s/m^2, xmin/xmax m; rotations k0 N m/rad, k1 N m/rad^2, c0 N m s/rad, "
-              "c1 N m s/rad^2, xmin/xmax rad.\n\n")
+              "c1 N m s/rad^2, xmin/xmax rad; viscoelastic arms g1 -, tau1 s; muscles' "
+              "shear_damping, axial_damping N s/m.\n\n")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out, header + text)
     if not args.quiet:
