@@ -79,7 +79,8 @@ def test_damping_round_trips_and_is_checked() -> None:
     base = {"kp": 100.0, "kd": 10.0, "max_moment": 20.0}
     assert muscles_from_dict(base, "m.toml").shear_damping == 0.0  # optional, default none
     for bad in (-1.0, "stiff", 1e9):  # below 0, not a number, beyond the bound
-        needle = "a number in [0, 100000] N·s/m"
         with pytest.raises(InputError) as err:
             muscles_from_dict({**base, "axial_damping": bad}, "m.toml")
-        assert err.value.key == "muscles.axial_damping" and needle in str(err.value)
+        msg = str(err.value)  # the bound's message (pinneck.checks.values.number)
+        assert err.value.key == "muscles.axial_damping" and "[0, 100000]" in msg
+        assert "N·s/m" in msg and "m.toml" in msg

@@ -49,20 +49,21 @@ class Parameter:
 #: "Calibration over the catalogue": Kang side kinematics 0.86 and base loads 0.67 against
 #: 0.68 and 0.52 with the assumed 2e8 N/m²; Nightingale 37 of 42 moments against 31 at
 #: ry_stiffen 8.46; the 8 g head's oscillation after 130 ms damped by upper_c0). Run 21 starts
-#: at run 20's best (to 4 digits) with the tensed muscles' damping of the joints' translations
-#: muscle_shear_c 1800 N·s/m and muscle_axial_c 4500 N·s/m (with the tissue's 200 and 500: ten
-#: times the assumed damping; one-at-a-time probes, docs/validation.md "The 8 g angular
-#: acceleration (run 21)": the NBDL 8 g angular acceleration 0.637 -> 0.708), muscle_aref
-#: 250 m/s² (a probe: the 8 g head rotation 0.849 -> 0.859) and the stops' viscoelastic arm
-#: off (ry_g1 0).
+#: at run 20's best (to 4 digits), its damping split as shipped before run 21 (ry_c0 1.39 and
+#: upper_c0 4.5 N·m·s/rad passive, muscle_c0 4.3 the muscles', lateral_c0 5.69), with the
+#: tensed muscles' damping of the joints' translations muscle_shear_c 1800 N·s/m and
+#: muscle_axial_c 4500 N·s/m (with the tissue's 200 and 500: ten times the assumed damping;
+#: one-at-a-time probes, docs/validation.md "The 8 g angular acceleration (run 21)": the NBDL
+#: 8 g angular acceleration 0.637 -> 0.708), muscle_aref 250 m/s² (a probe: the 8 g head
+#: rotation 0.849 -> 0.859) and the stops' viscoelastic arm off (ry_g1 0).
 DYNAMIC: tuple[Parameter, ...] = (
     Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
-    Parameter("ry_c0", 0.5, 150.0, 5.69, True, "N·m·s/rad", "ry damping inside the range"),
+    Parameter("ry_c0", 0.5, 150.0, 1.39, True, "N·m·s/rad", "ry damping inside the range"),
     Parameter("ry_c1", 1.0, 5000.0, 1284.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
     Parameter("ry_stiffen", 0.5, 30.0, 2.438, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
     Parameter("t1_scale", 0.2, 10.0, 7.846, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
     Parameter("upper_k0", 0.05, 40.0, 2.408, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
-    Parameter("upper_c0", 0.5, 150.0, 8.8, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 4.5, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
     Parameter("muscle_kp", 10.0, 5000.0, 118.5, True, "N·m/rad", "muscles: head-in-space gain"),
     Parameter("muscle_kd", 0.5, 100.0, 11.57, True, "N·m·s/rad", "muscles: head rate gain"),
     Parameter("muscle_max", 5.0, 100.0, 26.11, True, "N·m",
@@ -80,10 +81,10 @@ DYNAMIC: tuple[Parameter, ...] = (
               "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
     Parameter("shear_y_k1", 1.0e6, 1.0e9, 8.0e6, True, "N/m²",
               "y (lateral) shear stiffening beyond ±1 mm, every joint"),
-    Parameter("muscle_c0", 0.0, 20.0, 0.0, False, "N·m·s/rad",
+    Parameter("muscle_c0", 0.0, 20.0, 4.3, False, "N·m·s/rad",
               "muscles: ry damping they add to every joint torso-head while they act "
               "(ry_c0, upper_c0: the passive tissue's; pinneck.physics.muscle_damping)"),
-    Parameter("lateral_c0", 0.5, 150.0, 3.427, True, "N·m·s/rad",
+    Parameter("lateral_c0", 0.5, 150.0, 5.69, True, "N·m·s/rad",
               "rx, rz damping inside the range (absent: as ry, ry_c0 + muscle_c0)"),
     Parameter("shear_c0", 20.0, 2.0e4, 200.0, True, "N·s/m",
               "x (antero-posterior) shear damping of the tissue, every joint (c0 of x)"),
