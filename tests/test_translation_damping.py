@@ -39,7 +39,7 @@ def _damped(shear: float, axial: float) -> pinneck.TissueSet:
 
 def test_damping_adds_to_x_and_z_c0_only_while_the_muscles_act() -> None:
     neck = pinneck.load_model("head_neck")
-    plain = NeckSystem(neck, pinneck.load_tissue("nbdl_calibrated"), SLED)
+    plain = NeckSystem(neck, _damped(0.0, 0.0), SLED)
     damped = NeckSystem(neck, _damped(1800.0, 4500.0), SLED)
     passive = NeckSystem(neck, _damped(1800.0, 4500.0), SLED, muscles=False)
     comps = [k for c in neck.connections for k in c.components]

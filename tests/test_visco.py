@@ -254,7 +254,7 @@ def test_arms_round_trip_through_toml() -> None:
     tissue = tissue_from_dict(_doc(g1=2.5, tau1=0.04))
     back = tissue_from_dict(tomllib.loads(tissue.to_toml()))
     assert back.defaults["ry"].g1 == 2.5 and back.defaults["ry"].tau1 == 0.04
-    assert "g1" not in pinneck.load_tissue("nbdl_calibrated").to_toml()  # none: not written
+    assert "\ng1 = " not in pinneck.load_tissue("nbdl_calibrated").to_toml()  # none: not written
 
 
 def test_arms_with_contacts_are_refused(plane: pinneck.NeckModel, armed: TissueSet) -> None:

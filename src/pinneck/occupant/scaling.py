@@ -20,7 +20,8 @@ constitutive shape. Everything else follows (density λ_ρ = λ_m/λ_L³):
   c0 by λ_k λ_T, c1 by λ_k λ_T/λ_L, xmin and xmax by λ_L; rotational k0 and k1 by
   λ_kr = λ_k λ_L², c0 and c1 by λ_kr λ_T, xmin and xmax (angles) unchanged;
 * postural muscles (:mod:`pinneck.physics.muscles`): kp and max_moment by λ_kr (a moment per angle,
-  a moment), kd and joint_damping by λ_kr λ_T; their activation
+  a moment), kd and joint_damping by λ_kr λ_T, shear_damping and axial_damping (translational
+  dampings) by λ_k λ_T; their activation
   (:mod:`pinneck.physics.activation`): delay and time constant by λ_T, reference acceleration
   by λ_a.
 
@@ -234,14 +235,16 @@ def occupant_tissue(tissue: TissueSet, factors: ScaleFactors) -> TissueSet:
     """The tissue set with every stop-law constant scaled (:meth:`ScaleFactors.tissue_factor`).
 
     The muscles' kp and max_moment scale as a rotational stiffness, kd and joint_damping as a
-    rotational damping; their activation's delay and time constant as a time, its reference
+    rotational damping, shear_damping and axial_damping as a translational damping; their activation's delay and time constant as a time, its reference
     acceleration as an acceleration (so that the scaled occupant's response is dynamically similar).
     """
     kr = factors.tissue_factor("ry", "k0")
     return scale_tissue(
         tissue, lambda joint, comp, name: factors.tissue_factor(comp, name),
         muscles={"kp": kr, "max_moment": kr, "kd": factors.tissue_factor("ry", "c0"),
-                 "joint_damping": factors.tissue_factor("ry", "c0")},
+                 "joint_damping": factors.tissue_factor("ry", "c0"),
+                 "shear_damping": factors.tissue_factor("x", "c0"),
+                 "axial_damping": factors.tissue_factor("z", "c0")},
         activation={"delay": factors.time, "time_constant": factors.time,
                     "reference_acceleration": factors.acceleration},
         provenance={"scaled_from": tissue.source, "scaling_law": "pinneck.occupant.scaling "
