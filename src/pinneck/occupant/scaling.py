@@ -235,8 +235,9 @@ def occupant_tissue(tissue: TissueSet, factors: ScaleFactors) -> TissueSet:
     """The tissue set with every stop-law constant scaled (:meth:`ScaleFactors.tissue_factor`).
 
     The muscles' kp and max_moment scale as a rotational stiffness, kd and joint_damping as a
-    rotational damping, shear_damping and axial_damping as a translational damping; their activation's delay and time constant as a time, its reference
-    acceleration as an acceleration (so that the scaled occupant's response is dynamically similar).
+    rotational damping, shear_damping and axial_damping as a translational damping; their
+    activation's delay and time constant as a time, its reference acceleration as an
+    acceleration (so that the scaled occupant's response is dynamically similar).
     """
     kr = factors.tissue_factor("ry", "k0")
     return scale_tissue(
