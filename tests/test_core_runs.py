@@ -52,10 +52,10 @@ def test_stemper_case_runs_compiled_as_python_bdf() -> None:
 @needs_core
 def test_default_scenario_within_issue_14s_budget() -> None:
     """Issue 14's acceptance on the default scenario (examples/nbdl_15g_frontal.toml, rtol
-    1e-4, atol 1e-6; the default set, its muscles' reflex activation included), counted
+    1e-4 and its atol, 1e-7; the default set, its muscles' reflex activation included), counted
     rather than timed: CORE (CVODE's algorithm in C++) needs no more than 10 % more
     right-hand sides than SUNDIALS CVODE itself on the Python twin (run here when
-    scikit-sundae is installed; else its count measured on this scenario, 3 480), fewer than
+    scikit-sundae is installed; else its count measured on this scenario, 3 687), fewer than
     scipy's BDF loop (the core's loop before), and its head rotation is within 1e-4 rad of a
     tight reference (CORE at rtol 1e-10: within 2.9e-9 rad of scipy's BDF at rtol 1e-9 on
     the Python twin, benchmarks/bench_core.py)."""
@@ -67,14 +67,14 @@ def test_default_scenario_within_issue_14s_budget() -> None:
         return pinneck.simulate(sc.model, sc.tissue, sc.motion, options=opts,
                                 gravity=sc.gravity)
 
-    res = run("CORE", 1e-4, 1e-6)
+    res = run("CORE", sc.options.rtol, sc.options.atol)
     info = res.meta["integration"]
     assert info["engine"] == "compiled"
-    cvode_nfev = (run("CVODE", 1e-4, 1e-6).meta["integration"]["nfev"] if cvode.available()
-                  else 3480)
+    cvode_nfev = (run("CVODE", sc.options.rtol, sc.options.atol).meta["integration"]["nfev"]
+                  if cvode.available() else 3687)
     assert info["nfev"] <= 1.1 * cvode_nfev, (info["nfev"], cvode_nfev)
     system = NeckSystem(sc.model, sc.tissue, sc.motion, gravity=sc.gravity)
-    opts = replace(sc.options, rtol=1e-4, atol=1e-6)
+    opts = sc.options
     t_eval = np.arange(0.0, opts.t_end, opts.dt_out)
     y0 = np.zeros(2 * system.n)
     scipy_loop = core.solve(system, opts, t_eval, y0, loop="scipy")

@@ -51,7 +51,7 @@ RATED_CHANNELS: tuple[str, ...] = ("head_roty_deg", "head_alphay_rad_s2", "head_
 #: Readings of the T1 accelerations' frame (the data do not record it; see nbdl_motion).
 T1_FRAMES: tuple[str, ...] = ("lab", "t1")
 #: Integration options of an NBDL run (BDF, rtol 1e-4, 0.5 ms output = the data's step).
-NBDL_OPTIONS = dict(rtol=1e-4, atol=1e-6, method="CORE")
+NBDL_OPTIONS = dict(rtol=1e-4, atol=1e-7, method="CORE")
 
 
 def t1_point(model: NeckModel) -> tuple[float, float, float]:
