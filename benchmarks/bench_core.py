@@ -71,7 +71,7 @@ def integration(repeat: int, activation: bool = True) -> list[tuple]:
     runs = {}
     for _ in range(repeat):  # interleaved
         for m in methods:
-            r = _integrate(sc, m, 1e-4, 1e-6)
+            r = _integrate(sc, m, sc.options.rtol, sc.options.atol)
             best[m] = min(best[m], r.meta["integration"]["wall_time_s"])
             runs[m] = r
     rows = []
@@ -83,8 +83,9 @@ def integration(repeat: int, activation: bool = True) -> list[tuple]:
                      info["nlu"] if info["nlu"] >= 0 else "", f"{err:.2e}",
                      f"{best['BDF'] / best[m]:.1f}x", f"{best[SCIPY_LOOP] / best[m]:.2f}x"))
     print(f"load: {os.getloadavg()[0]:.1f}")
-    print("1. Default scenario (examples/nbdl_15g_frontal.toml, 0.299 s simulated), rtol 1e-4,"
-          " atol 1e-6; target CORE <= 37 ms (>= 8x real time), error <= 1e-4 rad"
+    print("1. Default scenario (examples/nbdl_15g_frontal.toml, 0.299 s simulated), its rtol "
+          f"{sc.options.rtol:g} and atol {sc.options.atol:g}; target CORE <= 37 ms (>= 8x real "
+          "time), error <= 1e-4 rad"
           + ("" if activation else "; muscles without their reflex activation (a = 1)"))
     print(table(rows, ("method", "engine", "integration [ms]", "x real time", "RHS",
                        "Jacobians", "LU", "head rot err [rad]", "vs BDF",
