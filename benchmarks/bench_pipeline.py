@@ -97,6 +97,22 @@ def _load() -> str:
     return f"{os.getloadavg()[0]:.1f}"
 
 
+def interleaved_row(label: str, cli: list[str], extra: list[str],
+                    trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> tuple:
+    """A table row: best wall and CPU of ``cli + extra`` in the trees "before" and "after",
+    fresh processes, the trees interleaved ``repeat`` times, with the load seen."""
+    best = {name: (float("inf"), float("inf")) for name in trees}
+    loads = []
+    for _ in range(repeat):
+        for name, env in trees.items():
+            wall, cpu, _ = _timed(cli + ["--out", str(tmp / f"o_{name}")] + extra, env)
+            best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
+            loads.append(_load())
+    b, a = best["before"], best["after"]
+    return (label, f"{b[0]:.2f} / {b[1]:.2f}", f"{a[0]:.2f} / {a[1]:.2f}",
+            f"{b[0] / a[0]:.2f}x / {b[1] / a[1]:.2f}x", f"{min(loads)}-{max(loads)}")
+
+
 def runs(trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> list[tuple]:
     scenario = tmp / "nbdl_core.toml"
     scenario.write_text(NBDL.read_text().replace('method = "BDF"', 'method = "CORE"'))
@@ -104,16 +120,7 @@ def runs(trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> list[tuple
     rows = []
     for label, extra in (("plots and replay", []), ("--no-plots --no-replay",
                                                     ["--no-plots", "--no-replay"])):
-        best = {name: (float("inf"), float("inf")) for name in trees}
-        loads = []
-        for _ in range(repeat):  # interleaved
-            for name, env in trees.items():
-                wall, cpu, _ = _timed(cli + ["--out", str(tmp / f"o_{name}")] + extra, env)
-                best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
-                loads.append(_load())
-        b, a = best["before"], best["after"]
-        rows.append((label, f"{b[0]:.2f} / {b[1]:.2f}", f"{a[0]:.2f} / {a[1]:.2f}",
-                     f"{b[0] / a[0]:.2f}x / {b[1] / a[1]:.2f}x", f"{min(loads)}-{max(loads)}"))
+        rows.append(interleaved_row(label, cli, extra, trees, repeat, tmp))
     print("1. pinneck run of the main job, method CORE (fresh process; best of "
           f"{repeat}); target <= 2.5 s wall")
     print(table(rows, ("outputs", "before wall / CPU [s]", "after wall / CPU [s]",

@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 
 from _common import NBDL, ROOT, table
-from bench_pipeline import _env, _extract, _timed
+from bench_pipeline import _env, _extract, _timed, interleaved_row
 
 #: main before this work (issue 14's `pinneck run` line).
 BEFORE = "59dbc23"
@@ -98,16 +98,7 @@ def commands(trees: dict[str, dict[str, str]], repeat: int, tmp: Path) -> list[t
     rows = []
     for label, scenario, extra in cases:
         cli = [sys.executable, "-m", "pinneck.apps.cli", "run", str(scenario), "-q"]
-        best = {name: (float("inf"), float("inf")) for name in trees}
-        loads = []
-        for _ in range(repeat):
-            for name, env in trees.items():
-                wall, cpu, _ = _timed(cli + ["--out", str(tmp / f"o_{name}")] + extra, env)
-                best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
-                loads.append(_load())
-        b, a = best["before"], best["after"]
-        rows.append((label, f"{b[0]:.2f} / {b[1]:.2f}", f"{a[0]:.2f} / {a[1]:.2f}",
-                     f"{b[0] / a[0]:.2f}x / {b[1] / a[1]:.2f}x", f"{min(loads)}-{max(loads)}"))
+        rows.append(interleaved_row(label, cli, extra, trees, repeat, tmp))
     print(f"pinneck run (fresh processes, interleaved, best of {repeat}); target <= 2.5 s wall")
     print(table(rows, ("command", "before wall / CPU [s]", "after wall / CPU [s]",
                        "ratio wall / CPU", "load")))
