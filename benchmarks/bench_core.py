@@ -156,10 +156,13 @@ def startup(repeat: int) -> list[tuple]:
     rows = [("import pinneck", _best_wall([py, "-c", "import pinneck"], repeat), "0.4"),
             ("pinneck --help", _best_wall(cli + ["--help"], repeat), "0.4")]
     with tempfile.TemporaryDirectory() as tmp:
-        text = NBDL.read_text().replace('method = "BDF"', 'method = "CORE"')
+        text = NBDL.read_text()
         core_toml = Path(tmp) / "nbdl_core.toml"
-        core_toml.write_text(text)
-        for label, path in (("pinneck run (main job, BDF as shipped)", NBDL),
+        core_toml.write_text(text.replace('method = "BDF"', 'method = "CORE"'))
+        bdf_toml = Path(tmp) / "nbdl_bdf.toml"
+        bdf_toml.write_text(text.replace('method = "CORE"', 'method = "BDF"'))
+        for label, path in (("pinneck run (main job as shipped)", NBDL),
+                            ("pinneck run (main job, method BDF)", bdf_toml),
                             ("pinneck run (main job, method CORE)", core_toml)):
             wall = _best_wall(cli + ["run", str(path), "--out", str(Path(tmp) / "o"), "-q"],
                               max(1, repeat // 2))

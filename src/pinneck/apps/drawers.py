@@ -21,6 +21,7 @@ import os
 import pickle
 import signal
 import sys
+import threading
 import traceback
 from multiprocessing import connection
 from multiprocessing.connection import Connection
@@ -163,6 +164,14 @@ def _serve(conn: Connection, which: int) -> None:
         _send_error(conn, exc)
 
 
+def _send_quietly(conn: Connection, message: bytes) -> None:
+    """Send ``message``; a process that has ended is reported by its pipe's ``recv``."""
+    try:
+        conn.send(message)
+    except OSError:  # BrokenPipeError: draw() then reads EOF and says the process ended
+        pass
+
+
 def _prepare_plots() -> None:
     import pinneck.apps.viz.plots  # noqa: F401 - the figures and their libraries
 
@@ -241,8 +250,15 @@ class Drawers:
         """
         message = _dumps((result, self.plots, self.replay))
         self._drawn = True
-        for conn in self._conns:
-            conn.send(message)
+        # One thread a pipe: the message is larger than a pipe's buffer, so a send returns only
+        # when its process reads it, and the sibling (ready 0.5 s sooner: it imports neither
+        # SciPy's spatial nor meshcat) must not wait for the first process's imports.
+        senders = [threading.Thread(target=_send_quietly, args=(conn, message), daemon=True)
+                   for conn in self._conns]
+        for sender in senders:
+            sender.start()
+        for sender in senders:
+            sender.join()
         files: list[Path] = []
         cursors: dict[str, Any] = {}
         order: list[str] = []
