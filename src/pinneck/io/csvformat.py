@@ -9,7 +9,6 @@ holds the two to the same bytes.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Sequence
 from typing import Any
 
@@ -18,7 +17,6 @@ import numpy as np
 #: Significant digits of every number (``%.10g``).
 PRECISION = 10
 
-_FORMATTER: list[Any] = []  # [the compiled format_rows, or None]
 
 
 def format_rows_python(body: np.ndarray) -> bytes:
@@ -36,13 +34,9 @@ def compiled_formatter() -> Any:
 
     None when the core is not built (or is a build from before it).
     """
-    if not _FORMATTER:
-        try:
-            module = importlib.import_module("pinneck._core")
-        except ImportError:
-            module = None
-        _FORMATTER.append(getattr(module, "format_rows", None))
-    return _FORMATTER[0]
+    from pinneck.physics.core import extension_attribute
+
+    return extension_attribute("format_rows")
 
 
 def format_rows(body: np.ndarray) -> bytes:

@@ -64,6 +64,24 @@ BUILT: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
 _NOTICED: set[str] = set()
 
 
+_ATTRIBUTES: dict[str, Any] = {}  # name -> the extension's attribute, or None
+
+
+def extension_attribute(name: str) -> Any:
+    """``pinneck._core.<name>``, looked up once.
+
+    None when the extension is not built or is a build from before that attribute (callers
+    then run their Python twin).
+    """
+    if name not in _ATTRIBUTES:
+        try:
+            module = importlib.import_module("pinneck._core")
+        except ImportError:
+            module = None
+        _ATTRIBUTES[name] = getattr(module, name, None)
+    return _ATTRIBUTES[name]
+
+
 def _load() -> tuple[Any, str]:
     if not _MODULE:
         try:

@@ -18,7 +18,6 @@ operations, so the same floats decide. Without the core it is the pairwise searc
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
 import numpy as np
@@ -30,7 +29,6 @@ TIE_RTOL = 1e-12
 MARGIN = 1e-9
 
 Search = tuple[float, int, int]
-_FINDER: list[Any] = []  # [the compiled hic_candidates, or None]
 
 
 def window_search_pairwise(t: NDArray[np.float64], v: NDArray[np.float64],
@@ -53,13 +51,9 @@ def window_search_pairwise(t: NDArray[np.float64], v: NDArray[np.float64],
 
 def compiled_finder() -> Any:
     """The compiled core's ``hic_candidates``, or None (not built, or a build before it)."""
-    if not _FINDER:
-        try:
-            module = importlib.import_module("pinneck._core")
-        except ImportError:
-            module = None
-        _FINDER.append(getattr(module, "hic_candidates", None))
-    return _FINDER[0]
+    from pinneck.physics.core import extension_attribute
+
+    return extension_attribute("hic_candidates")
 
 
 def window_search(t: NDArray[np.float64], v: NDArray[np.float64], limit: float) -> Search:
