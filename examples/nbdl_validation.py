@@ -1,8 +1,15 @@
 """Validate the default tissue set: NBDL volunteers, virtual Panjabi test, unloading branches.
 
-Run from the repository root (about 2 minutes):
+Run from the repository root (about 15 s on 2 cores; ``--workers N`` to change the number
+of processes the 24 runs are spread over, default 2):
 
     python examples/nbdl_validation.py
+
+Every run integrates with the compiled core (method ``CORE``, as ``pinneck nbdl``), except
+those of the seed's zero unloading branch, which run scipy's BDF on the Python twin: they fail
+near 110 ms whichever integrator runs them (docs/validation.md, "Unloading branches"), and
+scipy's BDF says so within a second where the core's loop does not return (see
+:func:`method_for`).
 
 Writes, under docs/figures/:
 - nbdl_head_kinematics.png: head angular acceleration, angular velocity and angular
@@ -24,10 +31,14 @@ Writes, under docs/figures/:
 
 from __future__ import annotations
 
+import argparse
 import csv
+import multiprocessing as mp
 import sys
+import threading
 import time
-from dataclasses import replace
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import matplotlib
@@ -35,9 +46,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from tqdm import tqdm
 
 import pinneck
 from pinneck.analysis.nbdl import (
+    NBDL_OPTIONS,
     RESPONSE_COLUMNS,
     T1_CFC,
     options_for,
@@ -50,7 +63,7 @@ from pinneck.analysis.signals import cfc_filter
 from pinneck.analysis.validation import bundled_nbdl_subjects, load_nbdl
 from pinneck.apps.viz.charts import plot_virtual_test
 from pinneck.exceptions import IntegrationError
-from pinneck.physics.tissue import TissueSet, Unloading
+from pinneck.physics.tissue import Unloading
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "figures"
 ACCEPT = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65, "head_ax_g": 0.65}
@@ -58,28 +71,108 @@ ACCEPT = {"head_roty_deg": 0.80, "head_alphay_rad_s2": 0.65, "head_ax_g": 0.65}
 DELAYS_MS = (0.0, 3.0, 6.0, 9.0)
 #: Head flexion that marks the onset of the head's turn [deg].
 ONSET_DEG = 5.0
+#: Processes the runs are spread over (``--workers``; this machine has 2 cores).
+WORKERS = 2
+#: Method of the zero-unloading runs (:func:`method_for`): scipy's BDF on the Python twin.
+ZERO_METHOD = "BDF"
+#: Channels of a run the kinematics figure draws.
+TRACES = ("head.angacc.y", "head.angvel.y", "head.rot.y", "muscles.moment.y")
 
 
-def with_unloading(tissue: TissueSet, unloading: Unloading) -> TissueSet:
-    return replace(tissue, unloading=unloading)
+@dataclass(frozen=True)
+class Variant:
+    """One model variant, run on every subject: the tissue as shipped unless a field says."""
+
+    label: str
+    #: Unloading branch (None: the tissue's own).
+    unloading: Unloading | None = None
+    #: Whether the tissue keeps its postural muscles.
+    muscles: bool = True
+    #: CFC class of the T1 drive filter [Hz].
+    cfc: float = T1_CFC
+    #: Frame the T1 accelerations are read in (pinneck.analysis.nbdl.T1_FRAMES).
+    t1_frame: str = "lab"
 
 
-def run_all(tissue: TissueSet, model, tests, cfc: float = T1_CFC, t1_frame: str = "lab"
-            ) -> dict:
-    out = {}
-    for test in tests:
-        t0 = time.perf_counter()
-        try:
-            res = run_nbdl(test, model, tissue, cfc=cfc, t1_frame=t1_frame,
-                           options=options_for(test, dt_high_rate=0.0))  # rated only
-        except IntegrationError as exc:  # reported as a failed run (rating 0)
-            print(f"  {test.subject} {tissue.unloading.value}: failed ({exc})", file=sys.stderr)
-            out[test.subject] = None
-            continue
-        resp = response(test, res)
-        out[test.subject] = {"result": res, "response": resp,
-                             "ratings": rate_response(test, resp), "wall": time.perf_counter()
-                             - t0}
+def method_for(unloading: Unloading) -> str:
+    """Integration method of a run: the compiled core (as ``pinneck nbdl``) but for ZERO.
+
+    The seed's zero branch chatters on its switch (see docs/validation.md, "Unloading
+    branches"): scipy's BDF on the Python twin stops within a second ("step size less than
+    spacing"), while the compiled core's loop creeps on with ever smaller steps and does not
+    return (it checks its step and time budgets between chunks of t_end / 50 only).
+    """
+    return ZERO_METHOD if unloading is Unloading.ZERO else str(NBDL_OPTIONS["method"])
+
+
+#: Per worker process: the model, the shipped tissue and the tests by subject.
+_STATE: dict = {}
+
+
+def _init() -> None:
+    """Load the model, the tissue and the tests once per process (a forked worker has them)."""
+    if _STATE:
+        return
+    _STATE.update(model=pinneck.load_model("head_neck", lock="plane"),
+                  tissue=pinneck.load_tissue(),
+                  tests={s: load_nbdl(s) for s in bundled_nbdl_subjects()})
+
+
+def _run_one(variant: Variant, subject: str) -> dict:
+    """Run and rate one subject with a variant (in a worker); what the tables and figure need."""
+    _init()
+    tissue, test = _STATE["tissue"], _STATE["tests"][subject]
+    if variant.unloading is not None:
+        tissue = replace(tissue, unloading=variant.unloading)
+    if not variant.muscles:
+        tissue = replace(tissue, muscles=None)
+    method = method_for(tissue.unloading)
+    t0 = time.perf_counter()
+    try:
+        res = run_nbdl(test, _STATE["model"], tissue, cfc=variant.cfc,
+                       t1_frame=variant.t1_frame,
+                       options=options_for(test, dt_high_rate=0.0, method=method))  # rated only
+    except IntegrationError as exc:  # reported as a failed run (rating 0)
+        return {"error": str(exc), "method": method, "wall": time.perf_counter() - t0}
+    resp = response(test, res)
+    return {"response": resp, "ratings": rate_response(test, resp), "method": method,
+            "traces": {"time_s": res.time_s, **{n: res[n] for n in TRACES if n in res.names}},
+            "wall": time.perf_counter() - t0}
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    """``workers`` processes; forked from this one (instant) when it runs no other thread."""
+    methods = mp.get_all_start_methods()
+    use_fork = "fork" in methods and threading.active_count() == 1
+    ctx = mp.get_context("fork" if use_fork else "spawn")
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init)
+
+
+def run_variants(variants: list[Variant], subjects: list[str], workers: int
+                 ) -> dict[str, dict[str, dict | None]]:
+    """Every variant on every subject, over ``workers`` processes, with a progress bar.
+
+    Returns:
+        label -> subject -> the run (:func:`_run_one`), None for a failed run.
+    """
+    jobs = [(v, s) for v in variants for s in subjects]
+    jobs.sort(key=lambda j: method_for(j[0].unloading or _STATE["tissue"].unloading)
+              == ZERO_METHOD, reverse=True)  # the slow Python runs first
+    out: dict[str, dict[str, dict | None]] = {v.label: {} for v in variants}
+    walls: dict[str, float] = {}
+    with _pool(workers) as pool:
+        futures = {pool.submit(_run_one, v, s): (v, s) for v, s in jobs}
+        with tqdm(total=len(jobs), desc="nbdl runs", unit="run", file=sys.stderr) as bar:
+            for fut in as_completed(futures):
+                v, s = futures[fut]
+                run = fut.result()
+                walls[run["method"]] = walls.get(run["method"], 0.0) + run["wall"]
+                if "error" in run:
+                    bar.write(f"  {s} {v.label} ({run['method']}): failed ({run['error']})")
+                out[v.label][s] = None if "error" in run else run
+                bar.update(1)
+    print("run time by method (sum over the workers): " + ", ".join(
+        f"{m} {w:.1f} s" for m, w in sorted(walls.items())))
     return out
 
 
@@ -138,13 +231,14 @@ def kinematics_figure(tests, runs, path: Path) -> None:
         run = runs.get(test.subject)
         if run is None:
             continue
-        res = run["result"]
-        axes[0].plot(res.time_s * 1e3, res["head.angacc.y"], "-", color=col, lw=1.4,
+        tr = run["traces"]
+        t_ms = tr["time_s"] * 1e3
+        axes[0].plot(t_ms, tr["head.angacc.y"], "-", color=col, lw=1.4,
                      label=f"model, {test.subject}'s T1 drive")
-        axes[1].plot(res.time_s * 1e3, res["head.angvel.y"], "-", color=col, lw=1.4)
-        axes[2].plot(res.time_s * 1e3, res["head.rot.y"], "-", color=col, lw=1.4)
-        if "muscles.moment.y" in res.names:
-            axes[3].plot(res.time_s * 1e3, res["muscles.moment.y"], "-", color=col, lw=1.4)
+        axes[1].plot(t_ms, tr["head.angvel.y"], "-", color=col, lw=1.4)
+        axes[2].plot(t_ms, tr["head.rot.y"], "-", color=col, lw=1.4)
+        if "muscles.moment.y" in tr:
+            axes[3].plot(t_ms, tr["muscles.moment.y"], "-", color=col, lw=1.4)
     labels = ["head angular acceleration [rad/s²]", "head angular velocity [rad/s]",
               "head angular displacement [rad]", "model muscle moment on head, Y [N·m]"]
     for ax, lab in zip(axes, labels, strict=True):
@@ -158,18 +252,27 @@ def kinematics_figure(tests, runs, path: Path) -> None:
     plt.close(fig)
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    parser.add_argument("--workers", type=int, default=WORKERS,
+                        help=f"processes the runs are spread over (default {WORKERS})")
+    args = parser.parse_args(argv)
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     OUT.mkdir(parents=True, exist_ok=True)
-    model = pinneck.load_model("head_neck", lock="plane")
-    tissue = pinneck.load_tissue()
-    tests = [load_nbdl(s) for s in bundled_nbdl_subjects()]
+    _init()
+    tissue, tests = _STATE["tissue"], list(_STATE["tests"].values())
     peaks = [np.degrees(t.head_rot_y.max()) for t in tests]
     print(f"tissue {tissue.name} ({tissue.unloading.value}); measured peak head rotation "
           f"{min(peaks):.1f}-{max(peaks):.1f} deg")
-    branches = {tissue.unloading: run_all(tissue, model, tests)}
-    for other in Unloading:  # every other branch, same parameters
-        if other is not tissue.unloading:
-            branches[other] = run_all(with_unloading(tissue, other), model, tests)
+    order = [tissue.unloading, *(u for u in Unloading if u is not tissue.unloading)]
+    variants = [Variant(u.value, unloading=u) for u in order]  # every branch, same parameters
+    if tissue.muscles is not None:
+        variants.append(Variant("muscles off", muscles=False))
+    variants += [Variant("CFC 60", cfc=60.0), Variant("T1 frame", t1_frame="t1")]
+    for u in order:
+        print(f"  unloading {u.value}: method {method_for(u)}")
+    done = run_variants(variants, [t.subject for t in tests], max(1, args.workers))
+    branches = {u: done[u.value] for u in order}
     kinematics_figure(tests, branches[tissue.unloading], OUT / "nbdl_head_kinematics.png")
     rows, means = [], []
     for unl, runs in branches.items():
@@ -205,9 +308,8 @@ def main() -> int:
                   f"(>= {row['threshold']}: {'yes' if ok else 'NO'}); peak "
                   f"{row['model_peak_roty_deg']:.1f} deg")
     if tissue.muscles is not None:
-        passive = run_all(replace(tissue, muscles=None), model, tests)
         mrows = acceptance_rows(tests, "tissue", {"default": branches[tissue.unloading],
-                                                  "muscles off": passive})
+                                                  "muscles off": done["muscles off"]})
         for row in mrows:
             print(f"  {row['tissue']:11s} {row['subject']}: " + ", ".join(
                 f"{c} {row[c]:.3f}" for c in ACCEPT)
@@ -215,8 +317,7 @@ def main() -> int:
         _write_csv(OUT / "nbdl_muscles_off.csv", mrows)
     frows = acceptance_rows(tests, "t1_filter", {
         f"CFC {T1_CFC:g} (default)": branches[tissue.unloading],
-        "CFC 60": run_all(tissue, model, tests, cfc=60.0),
-        f"CFC {T1_CFC:g}, T1 frame": run_all(tissue, model, tests, t1_frame="t1")})
+        "CFC 60": done["CFC 60"], f"CFC {T1_CFC:g}, T1 frame": done["T1 frame"]})
     _write_csv(OUT / "nbdl_drive_filter.csv", frows)
     trows = timing_rows(tests, branches[tissue.unloading])
     for row in trows:
@@ -238,6 +339,8 @@ def main() -> int:
     _write_csv(OUT / "panjabi_virtual_test.csv", prow)
     worst = max(max(abs(r["error_plus1"]), abs(r["error_minus1"])) for r in prow)
     print(f"Panjabi: worst error at ±1 N·m {worst * 100:.1f} %")
+    print(f"done in {time.perf_counter() - wall0:.1f} s wall ({time.process_time() - cpu0:.1f} s "
+          f"CPU in this process, {args.workers} worker processes)")
     return 0
 
 

@@ -135,7 +135,7 @@ def test_ratings_do_not_drop_below_the_shipped_ones(rerun) -> None:
 
 def test_no_muscles_flag_runs_the_passive_tissue(tmp_path, run_dir) -> None:
     """--no-muscles drops the set's [muscles] (and --unloading keeps them): the passive head
-    flexes further (docs/figures/nbdl_muscles_off.csv, run 20's set: 97.5 against 92.7 deg for
+    flexes further (docs/figures/nbdl_muscles_off.csv, run 21's set: 101.5 against 92.3 deg for
     1637; by more than 3 deg here)."""
     args = _parser().parse_args(["nbdl", SUBJECT, "--out", str(tmp_path), "-q",
                                  "--no-muscles", "--unloading", "elastic"])
