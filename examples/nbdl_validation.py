@@ -26,7 +26,9 @@ Writes, under docs/figures/:
 - nbdl_timing.csv: a diagnostic, not a model variant: the acceptance ratings of the default
   model's curves shifted later by 0, 3, 6 and 9 ms, with the time the head passes 5 deg of
   flexion (model and subject); it measures how early the model's head turns;
-- panjabi_virtual_test.png and panjabi_virtual_test.csv: virtual Panjabi test at every level.
+- panjabi_virtual_test.png and panjabi_virtual_test.csv: virtual Panjabi test at every level;
+- nbdl_summary.md: the tables of those files that docs/validation.md points to, with the
+  tissue set's version.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from __future__ import annotations
 import argparse
 import csv
 import multiprocessing as mp
+import re
 import sys
 import threading
 import time
@@ -61,6 +64,7 @@ from pinneck.analysis.nbdl import (
 from pinneck.analysis.panjabi import virtual_test
 from pinneck.analysis.signals import cfc_filter
 from pinneck.analysis.validation import bundled_nbdl_subjects, load_nbdl
+from pinneck.analysis.validation.catalogue import tissue_version
 from pinneck.apps.viz.charts import plot_virtual_test
 from pinneck.exceptions import IntegrationError
 from pinneck.physics.tissue import Unloading
@@ -105,6 +109,8 @@ def method_for(unloading: Unloading) -> str:
     return ZERO_METHOD if unloading is Unloading.ZERO else str(NBDL_OPTIONS["method"])
 
 
+#: Failed runs' messages, by (variant label, subject) (filled by :func:`run_variants`).
+FAILURES: dict[tuple[str, str], str] = {}
 #: Per worker process: the model, the shipped tissue and the tests by subject.
 _STATE: dict = {}
 
@@ -168,6 +174,7 @@ def run_variants(variants: list[Variant], subjects: list[str], workers: int
                 run = fut.result()
                 walls[run["method"]] = walls.get(run["method"], 0.0) + run["wall"]
                 if "error" in run:
+                    FAILURES[(v.label, s)] = run["error"]
                     bar.write(f"  {s} {v.label} ({run['method']}): failed ({run['error']})")
                 out[v.label][s] = None if "error" in run else run
                 bar.update(1)
@@ -315,6 +322,8 @@ def main(argv: list[str] | None = None) -> int:
                 f"{c} {row[c]:.3f}" for c in ACCEPT)
                 + f"; peak {row['model_peak_roty_deg']:.1f} deg")
         _write_csv(OUT / "nbdl_muscles_off.csv", mrows)
+    else:
+        mrows = []
     frows = acceptance_rows(tests, "t1_filter", {
         f"CFC {T1_CFC:g} (default)": branches[tissue.unloading],
         "CFC 60": done["CFC 60"], f"CFC {T1_CFC:g}, T1 frame": done["T1 frame"]})
@@ -339,9 +348,72 @@ def main(argv: list[str] | None = None) -> int:
     _write_csv(OUT / "panjabi_virtual_test.csv", prow)
     worst = max(max(abs(r["error_plus1"]), abs(r["error_minus1"])) for r in prow)
     print(f"Panjabi: worst error at ±1 N·m {worst * 100:.1f} %")
+    summary = summary_markdown(tissue, tests, rows, means, mrows, frows, trows, prow)
+    (OUT / "nbdl_summary.md").write_text(summary, encoding="utf-8")
+    print(f"wrote {OUT / 'nbdl_summary.md'}")
     print(f"done in {time.perf_counter() - wall0:.1f} s wall ({time.process_time() - cpu0:.1f} s "
           f"CPU in this process, {args.workers} worker processes)")
     return 0
+
+
+def _fmt(v: object, spec: str = ".3f") -> str:
+    return format(v, spec) if isinstance(v, float) else str(v)
+
+
+def summary_markdown(tissue, tests, rows, means, mrows, frows, trows, prow) -> str:
+    """The tables docs/validation.md points to, from the CSV files' rows (one source)."""
+    subjects = [t.subject for t in tests]
+    out = ["# NBDL 15 g and Panjabi: the validation figures' tables",
+           "", f"Written by `python examples/nbdl_validation.py` with the tissue set "
+           f"{tissue_version(tissue.name)}; every number is in the CSV files next to this one.",
+           "", "## Unloading branches (`nbdl_unloading.csv`, `nbdl_ratings.csv`)", "",
+           "| unloading | method | runs completed | mean overall, acceptance channels (rotation, "
+           "angular acceleration, ax) | peaks [deg] |", "|---|---|---|---|---|"]
+    for unl in dict.fromkeys(r["unloading"] for r in means):
+        mean = {r["channel"]: r for r in means if r["unloading"] == unl}
+        failed = mean["acceptance channels"]["failed_runs"]
+        peaks = [r["model_peak_roty_deg"] for r in rows
+                 if r["unloading"] == unl and r["channel"] == "head_roty_deg"]
+        if failed == len(subjects):
+            at = sorted(float(m) * 1e3 for (label, _), e in FAILURES.items() if label == unl
+                        for m in re.findall(r"at t = ([0-9.]+) s", e)[:1])
+            rated = ("cannot be rated: every run failed"
+                     + (f" (at t = {at[0]:.1f}-{at[-1]:.1f} ms)" if at else ""))
+        else:
+            rated = f"{mean['acceptance channels']['mean_overall']:.3f} (" + ", ".join(
+                f"{mean[c]['mean_overall']:.3f}" for c in ACCEPT) + ")"
+        out.append(f"| {unl} | {method_for(Unloading(unl))} | "
+                   f"{len(subjects) - failed} / {len(subjects)} | {rated} | "
+                   + (", ".join(_fmt(p, ".1f") for p in peaks) if failed < len(subjects)
+                      else "-") + " |")
+    heads = " | ".join(ACCEPT)
+    if mrows:
+        out += ["", "## Postural muscles off (`nbdl_muscles_off.csv`)", "",
+                "| subject | " + " | ".join(f"{c}: default / off" for c in ACCEPT)
+                + " | peak rotation [deg] |",
+                "|---|---|---|---|---|"]
+        for s in subjects:
+            on, off = (r for r in mrows if r["subject"] == s)
+            out.append(f"| {s} | " + " | ".join(f"{_fmt(on[c])} / {_fmt(off[c])}"
+                                                 for c in ACCEPT)
+                       + f" | {on['model_peak_roty_deg']:.1f} / "
+                       f"{off['model_peak_roty_deg']:.1f} |")
+    out += ["", "## T1 drive filter and frame (`nbdl_drive_filter.csv`)", "",
+            f"| subject | T1 drive | peak rotation [deg] | {heads} |", "|---|---|---|---|---|---|"]
+    out += [f"| {r['subject']} | {r['t1_filter']} | {r['model_peak_roty_deg']:.1f} | "
+            + " | ".join(_fmt(r[c]) for c in ACCEPT) + " |" for r in frows]
+    out += ["", "## Timing diagnostic (`nbdl_timing.csv`)", "",
+            f"| subject | shift [ms] | {heads} | onset, model [ms] | onset, subject [ms] |",
+            "|---|---|---|---|---|---|---|"]
+    out += [f"| {r['subject']} | {r['delay_ms']:.0f} | " + " | ".join(
+        _fmt(r[c]) for c in ACCEPT) + f" | {r['model_onset_ms']:.1f} | "
+        f"{r['subject_onset_ms']:.1f} |" for r in trows]
+    worst = max(prow, key=lambda r: max(abs(r["error_plus1"]), abs(r["error_minus1"])))
+    err = max(worst["error_plus1"], worst["error_minus1"], key=abs)
+    out += ["", "## Virtual Panjabi test (`panjabi_virtual_test.csv`)", "",
+            f"Worst error at ±1 N·m: {err * 100:+.1f} % ({worst['plane']}, {worst['level']}).",
+            ""]
+    return "\n".join(out)
 
 
 def _write_csv(path: Path, rows: list[dict]) -> None:
