@@ -6,6 +6,8 @@ import argparse
 import json
 from pathlib import Path
 
+from pinneck.apps.commands import options
+
 #: One-line help of the sub-command (``pinneck --help`` lists it without importing
 #: the sub-command's dependencies).
 HELP = "fit the tissue parameters to NBDL volunteers and Panjabi 2001"
@@ -45,7 +47,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "the issue-3 "
                    "acceptance thresholds (head_roty_deg 0.80, head_alphay_rad_s2 and "
                    "head_ax_g 0.65) and each peak head rotation outside the subjects' range")
-    p.add_argument("--out", "-o", type=Path, required=True, help="tissue TOML file to write")
+    options.add_out(p, "tissue TOML file to write")
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--budget", type=int, default=100,
                    help="objective evaluations (default 100; about 0.5-1.5 s each for 4 "
@@ -60,13 +62,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--workers", type=int, default=None,
                    help="processes running an evaluation's subjects (default: one per core; "
                    "1: in this process); the fit does not depend on it")
-    p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default="elastic",
-                   help="unloading branch of the stops during the fit (default elastic)")
+    options.add_unloading(p, default="elastic",
+                          help="unloading branch of the stops during the fit (default elastic)")
     p.add_argument("--free", nargs="+", default=None, metavar="PARAMETER",
                    help="fit only these parameters, the others held at their start values "
                    "(default: all)")
     p.add_argument("--name", default=None, help="tissue set name (default: the file stem)")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
+    options.add_quiet(p)
     p.set_defaults(func=_run)
 
 

@@ -9,6 +9,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from pinneck.apps.commands import options
+
 if TYPE_CHECKING:  # pragma: no cover
     from pinneck.analysis.validation import NbdlTest
     from pinneck.io.records import RatingReport
@@ -45,11 +47,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "validation case, pinneck/data/cases/nbdl_<15g|8g>_<id>.toml: `pinneck validate` rates "
         "the same run the same way, as one kind of case among the catalogue's.")
     p.add_argument("subject", help="subject CSV file, or a bundled subject id")
-    p.add_argument("--out", "-o", type=Path, required=True, help="results folder to write")
+    options.add_out(p, "results folder to write")
     p.add_argument("--tissue", default=None,
                    help="tissue set: bundled name or TOML path (default: the default set)")
-    p.add_argument("--unloading", choices=("elastic", "zero", "smooth_zero"), default=None,
-                   help="override the tissue file's unloading branch beyond a stop")
+    options.add_unloading(p, default=None,
+                          help="override the tissue file's unloading branch beyond a stop")
     p.add_argument("--no-muscles", action="store_true",
                    help="switch off the tissue set's postural muscles ([muscles]): passive "
                    "tissue only")
@@ -61,7 +63,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=sorted(IMPLICIT), default=NBDL_OPTIONS["method"],
                    help=f"integration method (default {NBDL_OPTIONS['method']}; CVODE needs "
                    "scikit-sundae)")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
+    options.add_quiet(p)
     p.set_defaults(func=_run)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pinneck.apps.commands import options
+
 NAME = "plot"
 
 
@@ -28,8 +30,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
             "exists (or meta.json names a bundled NBDL subject)."
         ),
     )
-    p.add_argument("directory", metavar="DIR", type=Path,
-                   help="results folder (channels.csv, optional meta.json, nbdl_subject.csv)")
+    options.add_results_dir(p, "results folder (channels.csv, optional meta.json, "
+                               "nbdl_subject.csv)")
     p.add_argument("--out-dir", metavar="OUT", type=Path,
                    help="folder for the figures (default: DIR/plots)")
     p.add_argument("--format", dest="formats", nargs="+", default=["png", "svg"],

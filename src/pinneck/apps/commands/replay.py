@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pinneck.apps.commands import options
+
 NAME = "replay"
 
 
@@ -33,8 +35,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
             "Needs meshcat: pip install 'pinneck[viz]'."
         ),
     )
-    p.add_argument("directory", metavar="DIR", type=Path,
-                   help="results folder (channels.csv, meta.json, model.urdf with its meshes/)")
+    options.add_results_dir(p, "results folder (channels.csv, meta.json, model.urdf with its "
+                               "meshes/)")
     p.add_argument("--compare", metavar="DIR2", type=Path, action="append", default=[],
                    help="another results folder to show with DIR (repeatable), e.g. with vs "
                         "without helmet; see --layout")
@@ -46,24 +48,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--opacity", type=float, default=0.35, metavar="A",
                    help="opacity of the compared runs with --layout overlay, 0 to 1 "
                         "(default: 0.35)")
-    p.add_argument("--follow", choices=("t1", "torso", "none"), default="t1",
-                   help="remove this point's translation so the model stays in view: t1 (the "
-                        "T1 point, or the torso mass centre without T1 channels), torso (mass "
-                        "centre), none (world frame; a sled run travels metres) (default: t1)")
+    options.add_follow(p, "remove this point's translation so the model stays in view: t1 "
+                          "(the T1 point, or the torso mass centre without T1 channels), torso "
+                          "(mass centre), none (world frame; a sled run travels metres) "
+                          "(default: t1)")
     p.add_argument("--html", metavar="FILE", type=Path,
                    help="write one self-contained HTML file (viewer, geometry once, one "
                         "transform per link and frame) that plays offline with no server, "
                         "instead of starting a viewer")
-    p.add_argument("--fps", type=float, metavar="F",
-                   help="animation frames per simulated second [1/s] (default: the sample "
-                        "rate, at most 1000); lower it to make --html files smaller")
-    p.add_argument("--speed", type=float, default=0.05, metavar="S",
-                   help="playback speed relative to real time: 1 real time, 0.05 twenty times "
-                        "slower (default: 0.05; the page's menu changes it)")
-    p.add_argument("--repeat", type=int, default=None, metavar="N",
-                   help="how many times the animation plays (default: it loops)")
-    p.add_argument("--view", choices=("auto", "sagittal", "frontal"), default="auto",
-                   help="auto: sagittal (from the right) for frontal and rear pulses, frontal "
+    options.add_fps(p, help="animation frames per simulated second [1/s] (default: the sample "
+                            "rate, at most 1000); lower it to make --html files smaller")
+    options.add_speed(p, default=0.05,
+                      help="playback speed relative to real time: 1 real time, 0.05 twenty "
+                           "times slower (default: 0.05; the page's menu changes it)")
+    options.add_repeat(p, default=None,
+                       help="how many times the animation plays (default: it loops)")
+    options.add_view(p, "auto: sagittal (from the right) for frontal and rear pulses, frontal "
                         "for side pulses (default: auto)")
     p.add_argument("--urdf-visuals", action="store_true",
                    help="draw the URDF's own visuals instead of the anatomical shapes")

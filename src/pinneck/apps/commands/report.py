@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pinneck.apps.commands import options
+
 NAME = "report"
 
 
@@ -26,22 +28,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
             "or older than the channels). The page opens offline."
         ),
     )
-    p.add_argument("directory", metavar="DIR", type=Path, help="results folder")
+    options.add_results_dir(p, "results folder")
     p.add_argument("-o", "--output", metavar="FILE", type=Path,
                    help="report file (default: DIR/report.html)")
     p.add_argument("--replay", choices=("embed", "link", "none"), default="embed",
                    help="embed: replay inside the report (one file); link: write replay.html "
                         "beside the report and frame it; none: no replay (default: embed)")
-    p.add_argument("--speed", type=float, default=0.1, metavar="S",
-                   help="replay speed relative to real time (default: 0.1, slow motion)")
-    p.add_argument("--fps", type=float, metavar="F",
-                   help="replay frames per simulated second [1/s] (default: the sample rate, "
-                        "at most 1000)")
-    p.add_argument("--repeat", type=int, default=1000, metavar="N",
-                   help="how many times the replay plays (default: 1000, i.e. loops)")
-    p.add_argument("--follow", choices=("t1", "torso", "none"), default="t1",
-                   help="replay view: remove the translation of T1 (default), the torso mass "
-                        "centre, or nothing (world frame)")
+    options.add_speed(p, default=0.1,
+                      help="replay speed relative to real time (default: 0.1, slow motion)")
+    options.add_fps(p, help="replay frames per simulated second [1/s] (default: the sample "
+                            "rate, at most 1000)")
+    options.add_repeat(p, default=1000,
+                       help="how many times the replay plays (default: 1000, i.e. loops)")
+    options.add_follow(p, "replay view: remove the translation of T1 (default), the torso mass "
+                          "centre, or nothing (world frame)")
     p.add_argument("--replot", action="store_true",
                    help="redraw the figures even when DIR/plots is up to date")
     p.set_defaults(func=_run)

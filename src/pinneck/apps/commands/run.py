@@ -8,6 +8,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from pinneck.apps.commands import options
+
 #: One-line help of the sub-command (``pinneck --help`` lists it without importing
 #: the sub-command's dependencies).
 HELP = "simulate a scenario file and write channels, metadata, plots and replay"
@@ -22,10 +24,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "of the model's URDF, plots (DIR/plots/) and a self-contained browser replay "
         "(DIR/replay.html) when the viz extra is installed.")
     p.add_argument("scenario", type=Path, help="scenario TOML file (see examples/)")
-    p.add_argument("--out", "-o", type=Path, required=True, help="results folder to write")
+    options.add_out(p, "results folder to write")
     p.add_argument("--no-plots", action="store_true", help="do not write DIR/plots/")
     p.add_argument("--no-replay", action="store_true", help="do not write DIR/replay.html")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
+    options.add_quiet(p)
     p.set_defaults(func=_run)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pinneck.apps.commands import options
+
 #: One-line help of the sub-command (``pinneck --help`` lists it without importing
 #: the sub-command's dependencies).
 HELP = "write a scaled occupant model (URDF + tissue file) for another size"
@@ -44,7 +46,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="bundled model name or URDF path (default: head_neck)")
     p.add_argument("--tissue", default=None,
                    help="bundled tissue set or tissue TOML path (default: the default set)")
-    p.add_argument("--out", "-o", type=Path, required=True, help="folder to write")
+    options.add_out(p, "folder to write")
     p.set_defaults(func=_run)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pinneck.apps.commands import options
+
 #: One-line help of the sub-command (``pinneck --help`` lists it without importing
 #: the sub-command's dependencies).
 HELP = "run a grid or Monte Carlo sweep of a scenario (resumable)"
@@ -25,8 +27,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "upper-neck loads) and injury criteria when available. Exit status: 0 if every run "
         "succeeded, 1 if some failed, 2 on a bad spec.")
     p.add_argument("spec", type=Path, help="sweep spec TOML file (see examples/)")
-    p.add_argument("--out", "-o", type=Path, required=True, metavar="DIR",
-                   help="output folder (created; reused to resume)")
+    options.add_out(p, "output folder (created; reused to resume)", metavar="DIR")
     p.add_argument("--workers", "-j", type=int, default=1, metavar="N",
                    help="local worker processes (default 1: run in this process)")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
@@ -39,7 +40,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="only the runs with index I <= i < J (a Python-style slice)")
     p.add_argument("--dry-run", action="store_true",
                    help="print the runs' parameters and exit")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
+    options.add_quiet(p)
     p.set_defaults(func=_run)
 
 

@@ -8,6 +8,8 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from pinneck.apps.commands import options
+
 if TYPE_CHECKING:
     from pinneck.analysis.validation.rating import CaseRating
 
@@ -31,7 +33,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("cases", nargs="*", type=Path, help="case files")
     p.add_argument("--all", action="store_true",
                    help="run every case of the shipped catalogue (and write index.html)")
-    p.add_argument("--out", "-o", type=Path, required=True, help="output folder")
+    options.add_out(p, "output folder")
     p.add_argument("--jobs", "-j", type=int, default=2,
                    help="cases run at once (processes; default 2)")
     p.add_argument("--summary", type=Path, default=None,
@@ -40,7 +42,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--markdown", type=Path, default=None,
                    help="also write the ratings as Markdown tables to this file "
                    "(docs/validation_catalogue.md)")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
+    options.add_quiet(p)
     p.set_defaults(func=_run)
 
 

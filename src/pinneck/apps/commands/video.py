@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 import time
-from pathlib import Path
+
+from pinneck.apps.commands import options
 
 NAME = "video"
 
@@ -36,19 +37,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
             "imageio-ffmpeg package ships, GIF with Pillow. No browser or system ffmpeg needed."
         ),
     )
-    p.add_argument("directory", metavar="DIR", type=Path,
-                   help="results folder (channels.csv, meta.json, model.urdf)")
-    p.add_argument("--out", "-o", type=Path, required=True, metavar="FILE",
-                   help="video file to write: .mp4 or .gif")
-    p.add_argument("--speed", type=float, default=0.05, metavar="S",
-                   help="playback speed relative to real time (default: 0.05, twenty times "
-                        "slower)")
-    p.add_argument("--fps", type=float, default=25.0, metavar="F",
-                   help="video frames per second (default: 25)")
+    options.add_results_dir(p, "results folder (channels.csv, meta.json, model.urdf)")
+    options.add_out(p, "video file to write: .mp4 or .gif", metavar="FILE")
+    options.add_speed(p, default=0.05, help="playback speed relative to real time (default: "
+                                             "0.05, twenty times slower)")
+    options.add_fps(p, default=25.0, help="video frames per second (default: 25)")
     p.add_argument("--size", type=_size, default=(800, 600), metavar="WxH",
                    help="frame size in pixels (default: 800x600)")
-    p.add_argument("--view", choices=("auto", "sagittal", "frontal"), default="auto",
-                   help="auto: sagittal for frontal and rear pulses, frontal for side pulses "
+    options.add_view(p, "auto: sagittal for frontal and rear pulses, frontal for side pulses "
                         "(default: auto)")
     p.add_argument("--whole", action="store_true",
                    help="start at the run's first sample, not when the head starts to move")
