@@ -8,8 +8,7 @@ of processes the 24 runs are spread over, default 2):
 Every run integrates with the compiled core (method ``CORE``, as ``pinneck nbdl``), except
 those of the seed's zero unloading branch, which run scipy's BDF on the Python twin: they fail
 near 110 ms whichever integrator runs them (docs/validation.md, "Unloading branches"), and
-scipy's BDF says so within a second where the core's loop does not return (see
-:func:`method_for`).
+scipy's BDF says so within a second (see :func:`method_for`).
 
 Writes, under docs/figures/:
 - nbdl_head_kinematics.png: head angular acceleration, angular velocity and angular
@@ -103,8 +102,9 @@ def method_for(unloading: Unloading) -> str:
 
     The seed's zero branch chatters on its switch (see docs/validation.md, "Unloading
     branches"): scipy's BDF on the Python twin stops within a second ("step size less than
-    spacing"), while the compiled core's loop creeps on with ever smaller steps and does not
-    return (it checks its step and time budgets between chunks of t_end / 50 only).
+    spacing"), while the compiled core creeps on with ever smaller steps until its max_steps
+    (100 000 steps, about 6 s a run, at the same time; before its loop returned every
+    pinneck.physics.core.STEP_CHUNK steps it did not stop at all).
     """
     return ZERO_METHOD if unloading is Unloading.ZERO else str(NBDL_OPTIONS["method"])
 

@@ -434,3 +434,43 @@ def test_core_runs_keep_the_run_budget(head_neck: pinneck.NeckModel,
         pinneck.simulate(head_neck, tissue, SLED, options=IntegrationOptions(
             t_end=0.05, max_steps=10, method="CORE"))
     assert info.value.limit == "max_steps" and 0.0 < info.value.time < 0.05
+
+
+@needs_core
+def test_core_run_that_creeps_keeps_the_run_budget() -> None:
+    """The seed's zero unloading branch chatters beyond a stop in NBDL 1635 (with the shipped
+    set near 116 ms; scipy's BDF: "step size less than spacing"; docs/validation.md,
+    "Unloading branches"), and the core's steps shrink without end there: max_steps stops it
+    in the pulse (before the compiled loop returned every 1000 steps, the budget was checked
+    between time chunks only and the run did not return)."""
+    from pinneck.analysis.nbdl import options_for, run_nbdl
+    from pinneck.analysis.validation import load_nbdl
+    from pinneck.exceptions import BudgetError
+
+    model = pinneck.load_model("head_neck", lock="plane")
+    test = load_nbdl("1635")
+    zero = replace(pinneck.load_tissue(), unloading=Unloading.ZERO)
+    with pytest.raises(BudgetError) as info:
+        run_nbdl(test, model, zero, options=options_for(test, dt_high_rate=0.0,
+                                                        max_steps=20_000))
+    assert info.value.limit == "max_steps" and 0.05 < info.value.time < 0.2
+
+
+@needs_core
+def test_step_bounded_advance_gives_the_same_run(head_neck: pinneck.NeckModel,
+                                                 tissue: pinneck.TissueSet) -> None:
+    """Returning to Python every few steps (advance's max_steps) changes no number."""
+    module = pytest.importorskip("pinneck._core")
+    system = NeckSystem(head_neck, _without_activation(tissue), SLED)
+    y0 = np.zeros(2 * system.n)
+    t_eval = np.linspace(0.0, 0.1, 101)
+    runs = []
+    for bound in (None, 7):
+        it = module.Integrator(core.build(system, translation_limit=0.05, rotation_limit=1.4,
+                                          t_end=0.1), 0.0, y0, 0.1, 1e-4,
+                               np.full(y0.size, 1e-7), np.inf, t_eval)
+        while it.status == 0:
+            it.advance(np.inf) if bound is None else it.advance(np.inf, bound)
+        runs.append((it.steps, it.nfev, *it.solution()))
+    assert runs[0][:2] == runs[1][:2] and runs[0][0] > 7
+    assert np.array_equal(runs[0][2], runs[1][2]) and np.array_equal(runs[0][3], runs[1][3])

@@ -37,7 +37,9 @@ pinneck::Poly make_poly(const Vec& x, const Mat& c) {
 // The attributes every integrator shows, and its solution at the output times reached.
 template <class It, class Class>
 void bind_results(Class& cls) {
-  cls.def("advance", &It::advance, "t_stop"_a, nb::call_guard<nb::gil_scoped_release>())
+  cls.def("advance", &It::advance, "t_stop"_a,
+          "max_steps"_a = std::numeric_limits<long>::max(),
+          nb::call_guard<nb::gil_scoped_release>())
       .def_ro("status", &It::status)
       .def_ro("message", &It::message)
       .def_ro("nfev", &It::nfev)
@@ -82,6 +84,8 @@ using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowM
 NB_MODULE(_core, m) {
   m.doc() = "pinneck's compiled core (C++17 on Pinocchio's C++ API): see pinneck.physics.core";
   m.attr("PINOCCHIO_VERSION") = PINNECK_PINOCCHIO_VERSION;
+  // advance(t_stop, max_steps): the step bound (pinneck.physics.core.solve checks for it).
+  m.attr("ADVANCE_MAX_STEPS") = true;
   m.def("format_rows", [](const Eigen::Ref<const RowMat>& values, int precision) {
     std::string text;
     {

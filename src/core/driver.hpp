@@ -45,11 +45,13 @@ class Driver {
   Eigen::VectorXd y_event;
   double t = 0.0;
 
-  // Step until t >= t_stop or the run ends; returns the status.
-  int advance(double t_stop) {
+  // Step until t >= t_stop, max_steps more steps are taken, or the run ends; returns the
+  // status. The step bound lets the caller check its step and time budgets however small the
+  // steps get (a chattering run can creep for ever inside one time chunk).
+  int advance(double t_stop, long max_steps = std::numeric_limits<long>::max()) {
     const FlushDenormals ftz;
     Derived& self = static_cast<Derived&>(*this);
-    while (status == 0 && t < t_stop) {
+    for (long taken = 0; status == 0 && t < t_stop && taken < max_steps; ++taken) {
       const double t_old = t;
       if (!self.step()) {
         status = -1;

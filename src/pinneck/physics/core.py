@@ -52,6 +52,10 @@ KNOWN_ATTRIBUTES = frozenset({
     "_stop_key", "_limit_cache", "_torso_qv", "_tau", "q0", "_shift", "activation", "_visco"})
 #: Attributes of a NeckSystem that switch a feature the core does not have on when not None.
 OFF_WHEN_NONE = {"contacts": "head contacts (pinneck.physics.contact) are not compiled"}
+#: Most steps of one call into the compiled loop when a budget or a progress bar watches
+#: the run (:func:`solve`): a run that creeps with ever smaller steps returns to Python, which
+#: then stops it at its max_steps or time_budget_s (under 0.1 s of stepping a call).
+STEP_CHUNK = 1000
 #: Fields of IntegrationOptions the core knows.
 KNOWN_OPTIONS = frozenset({"t_end", "rtol", "atol", "method", "dt_out", "max_step",
                            "translation_limit", "rotation_limit", "max_t_end", "max_samples",
@@ -310,7 +314,8 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
         progress: Called with the time reached [s], about 50 times in a run (then the loop
             returns to Python between chunks); None: one call into C++ for the whole run.
         budget: A :class:`pinneck.checks.run.RunBudget`, told of every step (between
-            chunks of t_end / 50: it raises BudgetError past max_steps or time_budget_s).
+            chunks of t_end / 50 or :data:`STEP_CHUNK` steps, whichever ends first: it raises
+            BudgetError past max_steps or time_budget_s).
         loop: ``"cvode"`` (CVODE's BDF, the default) or ``"scipy"`` (scipy's BDF, step for
             step: the baseline of the benchmarks).
 
@@ -336,8 +341,11 @@ def solve(system: NeckSystem, options: IntegrationOptions, t_eval: np.ndarray,
         it.advance(math.inf)
     else:
         chunk, seen = options.t_end / 50, 0
+        # at most STEP_CHUNK steps a call, so that the budget sees a run whose steps shrink
+        # without end (a build from before the bound: time chunks only)
+        bound = (STEP_CHUNK,) if extension_attribute("ADVANCE_MAX_STEPS") else ()
         while it.status == 0:
-            it.advance(it.t + chunk)
+            it.advance(it.t + chunk, *bound)
             if budget is not None:
                 for _ in range(it.steps - seen):
                     budget.tick(it.t)
