@@ -1,7 +1,7 @@
 """Validate the default tissue set: NBDL volunteers, virtual Panjabi test, unloading branches.
 
-Run from the repository root (about 15 s on 2 cores; ``--workers N`` to change the number
-of processes the 24 runs are spread over, default 2):
+Run from the repository root (10-17 s on this 2-core machine at load 2-4; ``--workers N``:
+the number of processes the 24 runs are spread over, default 2):
 
     python examples/nbdl_validation.py
 
