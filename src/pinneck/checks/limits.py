@@ -95,9 +95,11 @@ MAX_TISSUE: dict[str, dict[str, float]] = {
 #: extension moment is of order 30-60 N·m (Vasavada et al. 2001, Spine 26:1904), so 500 N·m
 #: is no neck, and gains 100x the fit's are no reflex; joint_damping (the c0 they add to each
 #: joint, pinneck.physics.muscle_damping) of 1e3 N·m·s/rad would be 200x the fitted joint c0;
-#: shear_damping, axial_damping (N·s/m, added to the joints' translations) 1e5, 50x the fit's.
+#: shear_damping, axial_damping (N·s/m, added to the joints' translations) 1e5, 50x the fit's;
+#: joint_damping_growth (N·m·s/rad², added to each ry stop's c1) 1e5, 100x the NBDL fit's c1.
 MAX_MUSCLE: dict[str, float] = {"kp": 1e4, "kd": 1e3, "max_moment": 500.0,
-                                "joint_damping": 1e3, "shear_damping": 1e5, "axial_damping": 1e5}
+                                "joint_damping": 1e3, "shear_damping": 1e5, "axial_damping": 1e5,
+                                "joint_damping_growth": 1e5}
 
 # --------------------------------------------------------------------------- integration
 #: Largest relative tolerance: beyond a 10 % error per step the step control controls nothing

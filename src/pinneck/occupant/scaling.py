@@ -235,15 +235,17 @@ def occupant_tissue(tissue: TissueSet, factors: ScaleFactors) -> TissueSet:
     """The tissue set with every stop-law constant scaled (:meth:`ScaleFactors.tissue_factor`).
 
     The muscles' kp and max_moment scale as a rotational stiffness, kd and joint_damping as a
-    rotational damping, shear_damping and axial_damping as a translational damping; their
-    activation's delay and time constant as a time, its reference acceleration as an
-    acceleration (so that the scaled occupant's response is dynamically similar).
+    rotational damping, joint_damping_growth as the stops' c1, shear_damping and
+    axial_damping as a translational damping; their activation's delay and time constant as
+    a time, its reference acceleration as an acceleration (so that the scaled occupant's
+    response is dynamically similar).
     """
     kr = factors.tissue_factor("ry", "k0")
     return scale_tissue(
         tissue, lambda joint, comp, name: factors.tissue_factor(comp, name),
         muscles={"kp": kr, "max_moment": kr, "kd": factors.tissue_factor("ry", "c0"),
                  "joint_damping": factors.tissue_factor("ry", "c0"),
+                 "joint_damping_growth": factors.tissue_factor("ry", "c1"),
                  "shear_damping": factors.tissue_factor("x", "c0"),
                  "axial_damping": factors.tissue_factor("z", "c0")},
         activation={"delay": factors.time, "time_constant": factors.time,

@@ -23,6 +23,13 @@ muscles that span the cervical joints, mostly along the spine, are stretched by 
 axial and shear motions, which a tensed muscle resists in proportion to their rate. Fitted to
 the volunteers, this damps the head's translational mode on the neck (the 8 g angular
 acceleration's oscillation, ``docs/validation.md``, "The 8 g angular acceleration (run 21)").
+
+Beyond a stop the same toned muscles, stretched further, resist more: ``[muscles]
+joint_damping_growth`` [N·m·s/rad²] is added to the stop law's growth damping c1 of the same
+rotations (and to its unloading value, :mod:`pinneck.physics.tissue.recoil`: a muscle's
+damping is viscous, both ways). Fitted to the volunteers, the whole c1 held the post-mortem
+specimens' flexed necks (Kang 2018 frontal) where they recoil; the part of it that is the
+muscles' is absent in a PMHS.
 """
 
 from __future__ import annotations
@@ -58,17 +65,20 @@ def damped_coordinates(neck: NeckModel, muscles: MuscleParams) -> np.ndarray:
 
 def with_joint_damping(params: StopLawArrays, neck: NeckModel,
                        muscles: MuscleParams) -> StopLawArrays:
-    """The stop-law arrays with the muscles' joint damping added to c0 (a copy).
+    """The stop-law arrays with the muscles' damping added (a copy).
 
     Args:
         params: The tissue's arrays (:meth:`pinneck.physics.tissue.TissueSet.arrays_for`).
         neck: The model they belong to.
-        muscles: The acting muscles; ``joint_damping`` [N·m·s/rad] is added.
+        muscles: The acting muscles; ``joint_damping`` [N·m·s/rad] is added to c0 of their
+            axes' rotations, ``shear_damping`` and ``axial_damping`` [N·s/m] to c0 of the x
+            and z translations, ``joint_damping_growth`` [N·m·s/rad²] to c1 (and c1_back).
 
     Returns:
-        ``params`` itself when ``joint_damping`` is 0, else a copy with the new c0.
+        ``params`` itself when every one is 0, else a copy with the new c0 (c1, c1_back).
     """
-    if not (muscles.joint_damping or muscles.shear_damping or muscles.axial_damping):
+    if not (muscles.joint_damping or muscles.shear_damping or muscles.axial_damping
+            or muscles.joint_damping_growth):
         return params
     c0 = np.array(params.c0, dtype=float, copy=True)
     if muscles.joint_damping:
@@ -76,7 +86,16 @@ def with_joint_damping(params: StopLawArrays, neck: NeckModel,
     for comp, value in (("x", muscles.shear_damping), ("z", muscles.axial_damping)):
         if value:
             c0[translation_coordinates(neck, comp)] += value
-    return replace(params, c0=c0)
+    if not muscles.joint_damping_growth:
+        return replace(params, c0=c0)
+    idx = damped_coordinates(neck, muscles)  # the muscles' c1: beyond the stops, both ways
+    c1 = np.array(params.c1, dtype=float, copy=True)
+    c1[idx] += muscles.joint_damping_growth
+    back = None
+    if params.c1_back is not None:
+        back = np.array(params.c1_back, dtype=float, copy=True)
+        back[idx] += muscles.joint_damping_growth
+    return replace(params, c0=c0, c1=c1, c1_back=back)
 
 
 def translation_coordinates(neck: NeckModel, component: str) -> np.ndarray:

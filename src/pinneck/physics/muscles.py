@@ -55,7 +55,8 @@ from pinneck.physics.activation import ActivationParams, activation_from_dict
 AXES: tuple[str, ...] = ("x", "y", "z")
 #: Keys of a ``[muscles]`` table.
 KEYS: tuple[str, ...] = ("kp", "kd", "max_moment", "axes", "source", "activation",
-                         "joint_damping", "shear_damping", "axial_damping")
+                         "joint_damping", "shear_damping", "axial_damping",
+                         "joint_damping_growth")
 _UNITS = {"kp": "N·m/rad", "kd": "N·m·s/rad", "max_moment": "N·m"}
 #: Optional keys: the damping the tensed muscles add to every joint's translations [N·s/m].
 _DAMPING = {"shear_damping": "x", "axial_damping": "z"}
@@ -78,6 +79,9 @@ class MuscleParams:
         shear_damping: Damping the muscles add to every joint's x (antero-posterior shear)
             translation [N·s/m] (>= 0; 0: none; :mod:`pinneck.physics.muscle_damping`).
         axial_damping: The same for every joint's z (axial) translation [N·s/m].
+        joint_damping_growth: Growth damping the muscles add beyond every stop of the joints
+            they cross, about their axes: added to the stop law's c1 [N·m·s/rad²] (>= 0; 0:
+            none; :mod:`pinneck.physics.muscle_damping`).
     """
 
     kp: float
@@ -89,6 +93,7 @@ class MuscleParams:
     joint_damping: float = 0.0
     shear_damping: float = 0.0
     axial_damping: float = 0.0
+    joint_damping_growth: float = 0.0
 
     def to_toml(self) -> list[str]:
         """Lines of the ``[muscles]`` table."""
@@ -99,6 +104,8 @@ class MuscleParams:
                 *([f"joint_damping = {self.joint_damping!r}  # N·m·s/rad"]
                   if self.joint_damping else []),
                 *(f"{k} = {getattr(self, k)!r}  # N·s/m" for k in _DAMPING if getattr(self, k)),
+                *([f"joint_damping_growth = {self.joint_damping_growth!r}  # N·m·s/rad²"]
+                  if self.joint_damping_growth else []),
                 f'source = "{src}"', "",
                 *(self.activation.to_toml() if self.activation is not None else [])]
 
@@ -137,8 +144,12 @@ def muscles_from_dict(table: Any, source: str) -> MuscleParams:
     translations = {key: float(values_check.number(
         source, f"muscles.{key}", table.get(key, 0.0), lo=0.0, hi=MAX_MUSCLE[key],
         unit="N·s/m", why="0: none; see docs/tissue.md")) for key in _DAMPING}
+    growth = values_check.number(source, "muscles.joint_damping_growth",
+                                 table.get("joint_damping_growth", 0.0), lo=0.0,
+                                 hi=MAX_MUSCLE["joint_damping_growth"], unit="N·m·s/rad²",
+                                 why="0: none; see docs/tissue.md")
     return MuscleParams(values["kp"], values["kd"], values["max_moment"], tuple(axes), src,
-                        act, float(damping), **translations)
+                        act, float(damping), **translations, joint_damping_growth=float(growth))
 
 
 class MuscleForces:

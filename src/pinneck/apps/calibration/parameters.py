@@ -99,6 +99,12 @@ DYNAMIC: tuple[Parameter, ...] = (
               "pinneck.physics.tissue.visco)"),
     Parameter("ry_tau1", 0.003, 0.3, 0.03, True, "s",
               "every ry stop's viscoelastic arm: relaxation time tau1"),
+    Parameter("muscle_c1", 0.0, 5000.0, 0.0, False, "N·m·s/rad²",
+              "muscles: growth damping they add beyond every ry stop torso-head while they "
+              "act (ry_c1: the passive tissue's; pinneck.physics.muscle_damping)"),
+    Parameter("unloading_damping", 0.0, 1.0, 1.0, False, "-",
+              "fraction of every stop's tissue c1 kept while it unloads (1: the seed's "
+              "elastic law; pinneck.physics.tissue.recoil)"),
 )
 #: Reflex latency of the neck muscles after the sled's onset [s] (not fitted).
 REFLEX_DELAY_S = 0.07
@@ -215,7 +221,10 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         defaults["z"]["c0"] = x["axial_c0"]
         defaults["z"]["source"] = defaults["z"]["source"].replace(
             "damping ~0.5 of critical", f"damping c0 {fit_note} (axial_c0)")
-    head = {"name": name, "status": "calibrated", "unloading": Unloading(unloading).value}
+    head: dict[str, Any] = {"name": name, "status": "calibrated",
+                            "unloading": Unloading(unloading).value}
+    if x.get("unloading_damping", 1.0) != 1.0:  # pinneck.physics.tissue.recoil
+        head["unloading_damping"] = float(x["unloading_damping"])
     msrc = (f"kp, kd, max_moment {fit_note} (muscle_kp, muscle_kd, muscle_max); "
             "flexion-extension only (the NBDL tests load no other axis)")
     muscles: dict[str, Any] = {"kp": x["muscle_kp"], "kd": x["muscle_kd"],
@@ -225,6 +234,11 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
         muscles["source"] = msrc + (f"; joint_damping {fit_note} (muscle_c0: the c0 the muscles"
                                     " add to every joint's ry; the tissue's own c0 is the "
                                     "passive one)")
+    if x.get("muscle_c1", 0.0) > 0.0:  # their growth damping beyond the stops
+        muscles["joint_damping_growth"] = float(x["muscle_c1"])
+        muscles["source"] += (f"; joint_damping_growth {fit_note} (muscle_c1: the c1 the "
+                              "muscles add beyond every joint's ry stop; the tissue's own c1 "
+                              "is the passive one)")
     if "muscle_shear_c" in x:  # the tensed muscles' damping of the joints' translations
         muscles["shear_damping"] = x["muscle_shear_c"]
         muscles["axial_damping"] = x["muscle_axial_c"]

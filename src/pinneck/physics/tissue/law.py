@@ -10,7 +10,10 @@ where, with the free range xmin <= x <= xmax,
 * inside the range:                   k = k0,                      c = c0;
 * beyond xmax, moving out (x' >= 0):  k = k0 + k1 (x - xmax),      c = c0 + c1 (x - xmax);
 * beyond xmin, moving out (x' <= 0):  k = k0 + k1 (xmin - x),      c = c0 + c1 (xmin - x);
-* beyond a stop, moving back in:      depends on the unloading branch, :class:`Unloading`.
+* beyond a stop, moving back in:      depends on the unloading branch, :class:`Unloading`;
+  on the ELASTIC branch c = c0 + c1b e, with c1b the growth damping while unloading
+  (:attr:`StopLawArrays.c1_back`: by default c1 itself; a tissue set's
+  ``unloading_damping`` scales it, :mod:`pinneck.physics.tissue.recoil`).
 
 Note that the seed's k multiplies the whole displacement x, not only the excess over the stop.
 At the stop itself (x = xmax) k and c are continuous (k = k0). A rate of exactly zero beyond a
@@ -38,8 +41,9 @@ class Unloading(StrEnum):
             falls smoothly (C1, smoothstep) from 1 at rest to 0 at a rate of
             :data:`SMOOTH_ZERO_BAND` back toward the range, so that the law is continuous
             and can be integrated. It tends to ZERO as the band shrinks.
-        ELASTIC: k and c keep their loading values: the stop unloads along its loading curve
-            (only the dampers dissipate).
+        ELASTIC: k keeps its loading value: the stop unloads along its loading curve (only the
+            dampers dissipate); c = c0 + c1b e with c1b = :attr:`StopLawArrays.c1_back`
+            (default c1: c keeps its loading value too).
     """
 
     ZERO = "zero"
@@ -78,6 +82,10 @@ class StopLawArrays:
     #: tau1 [s] per coordinate (None: no coordinate has an arm, the seed law alone).
     g1: np.ndarray | None = None
     tau1: np.ndarray | None = None
+    #: Growth damping beyond a stop while the coordinate moves back toward the range, on the
+    #: ELASTIC branch, in the units of c1 (None: c1 itself, the seed law;
+    #: pinneck.physics.tissue.recoil).
+    c1_back: np.ndarray | None = None
 
 
 def _smoothstep(s: np.ndarray) -> np.ndarray:
@@ -129,6 +137,9 @@ def stop_coefficients(
     elif unloading is Unloading.SMOOTH_ZERO:
         w = _unloading_weight(x, xdot, p)[0]
         k, c = k * w, c * w
+    elif p.c1_back is not None:  # ELASTIC with its own growth damping while unloading
+        back = ((over > 0.0) & (xdot < 0.0)) | ((under > 0.0) & (xdot > 0.0))
+        c = np.where(back, p.c0 + p.c1_back * excess, c)
     return k, c
 
 
@@ -148,12 +159,13 @@ def stop_force(
 
 def stop_force_scalar(
     x: float, xdot: float, k0: float, k1: float, c0: float, c1: float, xmin: float, xmax: float,
-    unloading: Unloading, band: float | None = None,
+    unloading: Unloading, band: float | None = None, c1_back: float | None = None,
 ) -> float:
     """The stop law for one coordinate, written case by case as in Eqs 11.1.3 and 11.1.4.
 
     This is the slow, obviously-correct twin of :func:`stop_force` that tests compare it with.
-    ``band`` is the rate band of :attr:`Unloading.SMOOTH_ZERO` [rad/s or m/s].
+    ``band`` is the rate band of :attr:`Unloading.SMOOTH_ZERO` [rad/s or m/s]; ``c1_back``
+    the growth damping while unloading on the ELASTIC branch (None: c1).
     """
     if xmin <= x <= xmax:
         return -(k0 * x + c0 * xdot)
@@ -168,6 +180,8 @@ def stop_force_scalar(
         s = min(back / band, 1.0)
         weight = 1.0 - (3.0 * s * s - 2.0 * s * s * s)
         k, c = k * weight, c * weight
+    elif back > 0.0 and unloading is Unloading.ELASTIC and c1_back is not None:
+        c = c0 + c1_back * excess
     return -(k * x + c * xdot)
 
 
@@ -181,7 +195,10 @@ def stop_force_derivatives(
     de/dx is +1 beyond xmax, -1 beyond xmin and 0 inside. Used for the integrators' Jacobian.
     """
     slope = np.where(x > p.xmax, 1.0, 0.0) - np.where(x < p.xmin, 1.0, 0.0)
-    grow = (p.k1 * x + p.c1 * xdot) * slope
+    c1 = p.c1
+    if p.c1_back is not None and unloading is Unloading.ELASTIC:  # c1b while moving back
+        c1 = np.where(slope * xdot < 0.0, p.c1_back, p.c1)
+    grow = (p.k1 * x + c1 * xdot) * slope
     if unloading is Unloading.SMOOTH_ZERO:
         # F = -w (k_l x + c_l x') with (k_l, c_l) the loading values: the x' derivative
         # gains the term of dw/dx'.
@@ -197,7 +214,8 @@ def stop_force_derivatives(
 def _stop_kernel_py(y: np.ndarray, table: np.ndarray, zero: bool, out: np.ndarray) -> None:
     """Loop form of the stop law plus preload (compiled by numba when it is installed).
 
-    ``table`` rows: k0, k1, c0, c1, xmin, xmax, preload; ``y = [x; x']``.
+    ``table`` rows: k0, k1, c0, c1, xmin, xmax, preload (and c1b, unused here: the kernel
+    serves the seed law, c1b = c1); ``y = [x; x']``.
     """
     n = out.shape[0]
     for i in range(n):
@@ -272,13 +290,17 @@ class StopLawEvaluator:
         self._p = p
         pre = np.zeros(n) if preload is None else np.array(preload, dtype=float).reshape(n)
         self._pre = pre
+        self._back = p.c1_back is not None and unloading is Unloading.ELASTIC
+        c1b = p.c1 if p.c1_back is None else p.c1_back
+        #: Rows k0, k1, c0, c1, xmin, xmax, preload, c1b (the compiled core reads them all).
         self._table = np.ascontiguousarray(np.vstack([
             np.asarray(getattr(p, k), dtype=float).reshape(n)
-            for k in ("k0", "k1", "c0", "c1", "xmin", "xmax")] + [pre]))
+            for k in ("k0", "k1", "c0", "c1", "xmin", "xmax")] + [pre]
+            + [np.asarray(c1b, dtype=float).reshape(n)]))
         self._out = np.empty(n)
         if jit is None:
             jit = os.environ.get("PINNECK_NUMBA", "") == "1"
-        self._kernel = jit_kernel() if jit and not self._smooth else None
+        self._kernel = jit_kernel() if jit and not (self._smooth or self._back) else None
         t = self._table
         idx = np.arange(n)
         mat = np.zeros((2 * n, 2 * n))  # [k0 x + c0 x'; k1 x + c1 x'] = mat @ [x; x']
@@ -300,7 +322,7 @@ class StopLawEvaluator:
         """
         if out is None:
             out = self._out
-        if self._smooth:  # a validation option, not a hot path: the plain vectorised law
+        if self._smooth or self._back:  # the plain vectorised law (not the seed's hot path)
             n = self.n
             np.add(stop_force(y[:n], y[n:], self._p, self.unloading), self._pre, out=out)
             return out

@@ -7,6 +7,8 @@ Format (units are fixed per component kind; see ``docs/tissue.md``)::
     status = "placeholder"        # placeholder | literature | calibrated
     unloading = "elastic"         # elastic | zero | smooth_zero
     (pinneck.physics.tissue.law.Unloading)
+    unloading_damping = 1.0       # optional, elastic only: fraction of c1 kept while a stop
+    (pinneck.physics.tissue.recoil) unloads (1: the seed law, the default)
 
     [defaults.ry]                 # used by every joint that has an ``ry`` component
     k0 = 20.0                     # N·m/rad   (translations: N/m)
@@ -49,6 +51,8 @@ from pinneck.occupant.model import COMPONENTS, NeckModel
 from pinneck.occupant.seed_tables import SEGMENTS, connection_name
 from pinneck.physics.muscles import MuscleParams, muscles_from_dict
 from pinneck.physics.tissue.law import SMOOTH_ZERO_BAND, StopLawArrays, Unloading
+from pinneck.physics.tissue.recoil import KEY as UNLOADING_DAMPING
+from pinneck.physics.tissue.recoil import unloading_damping_from, with_unloading_damping
 
 PARAMETERS: tuple[str, ...] = ("k0", "k1", "c0", "c1", "xmin", "xmax")
 #: Optional keys of a component: its stop's viscoelastic arm (pinneck.physics.tissue.visco),
@@ -107,6 +111,8 @@ class TissueSet:
         source: File it came from, or ``"<dict>"``.
         provenance: Free-form metadata table (``[provenance]``), e.g. from a calibration.
         muscles: Lumped postural muscles (``[muscles]``), or None for passive tissue only.
+        unloading_damping: Fraction of every stop's growth damping c1 kept while it unloads
+            on the ELASTIC branch [-] (1: the seed law; :mod:`pinneck.physics.tissue.recoil`).
     """
 
     name: str
@@ -117,6 +123,7 @@ class TissueSet:
     source: str
     provenance: Mapping[str, Any] = field(default_factory=dict)
     muscles: MuscleParams | None = None
+    unloading_damping: float = 1.0
 
     def params(self, joint: str, component: str) -> ComponentParams:
         """Parameters of ``joint.component``, from the joint's table or the defaults."""
@@ -143,13 +150,17 @@ class TissueSet:
         g1 = np.array([r.g1 for r in rows], dtype=float)
         tau1 = np.array([r.tau1 for r in rows], dtype=float)
         if not np.any(g1 > 0.0):  # no arm: the seed law alone
-            return StopLawArrays(**cols, band=band)
-        return StopLawArrays(**cols, band=band, g1=g1, tau1=tau1)
+            arrays = StopLawArrays(**cols, band=band)
+        else:
+            arrays = StopLawArrays(**cols, band=band, g1=g1, tau1=tau1)
+        return with_unloading_damping(arrays, self.unloading_damping)
 
     def to_toml(self) -> str:
         """Serialise back to the TOML format (merged joints; defaults kept)."""
         lines = ["[tissue]", f'name = "{self.name}"', f'status = "{self.status}"',
-                 f'unloading = "{self.unloading.value}"', ""]
+                 f'unloading = "{self.unloading.value}"',
+                 *([f"{UNLOADING_DAMPING} = {self.unloading_damping!r}"]
+                   if self.unloading_damping != 1.0 else []), ""]
         if self.provenance:
             lines += ["[provenance]"] + [f"{k} = {_toml_value(v)}"
                                          for k, v in self.provenance.items()] + [""]
@@ -254,6 +265,7 @@ def tissue_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Tiss
     except ValueError:
         raise InputError(source, "tissue.unloading", unloading_raw,
                          "one of " + ", ".join(u.value for u in Unloading)) from None
+    beta = unloading_damping_from(head, source)
     defaults = {comp: _component(source, f"defaults.{comp}", comp, t, None)
                 for comp, t in data.get("defaults", {}).items()}
     joints: dict[str, dict[str, ComponentParams]] = {}
@@ -265,7 +277,7 @@ def tissue_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Tiss
                          for comp, t in comps.items()}
     muscles = muscles_from_dict(data["muscles"], source) if "muscles" in data else None
     return TissueSet(str(head.get("name", Path(source).stem)), status, unloading, defaults,
-                     joints, source, dict(data.get("provenance", {})), muscles)
+                     joints, source, dict(data.get("provenance", {})), muscles, beta)
 
 
 def bundled_tissues() -> list[str]:
