@@ -188,6 +188,9 @@ NB_MODULE(_core, m) {
              for (Eigen::Index k = 1; k < act_t.size(); ++k)
                if (!(act_t[k] > act_t[k - 1]))
                  throw std::invalid_argument("the activation table's times must increase");
+             if (stop.rows() != 8)
+               throw std::invalid_argument(
+                   "the stop table needs 8 rows (k0, k1, c0, c1, xmin, xmax, preload, c1b)");
              const Eigen::Index nv = gravity.size() > 0 ? q0.size() : 0;
              if (visco_g.size() != visco_index.size() || visco_tau.size() != visco_index.size())
                throw std::invalid_argument(

@@ -19,8 +19,10 @@ void NeckCore::Impl::stop_derivatives(const Vec& y, Vec& dq, Vec& dv) const {
     const bool over = x > t(5, i), under = x < t(4, i);
     const double slope = (over ? 1.0 : 0.0) - (under ? 1.0 : 0.0);
     const double e = over ? x - t(5, i) : (under ? t(4, i) - x : 0.0);
-    double grow = (t(1, i) * x + t(3, i) * xd) * slope;
-    const double kl = t(0, i) + t(1, i) * e, cl = t(2, i) + t(3, i) * e;
+    // ELASTIC while moving back beyond a stop: c1b (row 7), as in stop()
+    const double c1 = (spec.unloading == 2 && slope * xd < 0.0) ? t(7, i) : t(3, i);
+    double grow = (t(1, i) * x + c1 * xd) * slope;
+    const double kl = t(0, i) + t(1, i) * e, cl = t(2, i) + c1 * e;
     if (spec.unloading == 1) {
       double w = 1.0, dw = 0.0;
       if (over || under) {

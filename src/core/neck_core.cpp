@@ -165,7 +165,9 @@ void NeckCore::Impl::stop(const Vec& y, Vec& out) const {
       e = t(4, i) - x;
       back = xd;
     }
-    double k = t(0, i) + t(1, i) * e, c = t(2, i) + t(3, i) * e;
+    // ELASTIC: the growth damping while unloading is row 7, c1b (pinneck.physics.tissue.recoil)
+    const double c1 = (spec.unloading == 2 && (over || under) && back > 0.0) ? t(7, i) : t(3, i);
+    double k = t(0, i) + t(1, i) * e, c = t(2, i) + c1 * e;
     if (spec.unloading == 0 && (over || under) && back > 0.0) {
       k = 0.0;
       c = 0.0;

@@ -72,7 +72,7 @@ struct Spec {
   Tree tree;        // the model (composite joints): ABA and the muscles' Jacobian
   Tree chain;       // its 1-DOF chain equivalent: exact RNEA derivatives for the Jacobian
   Vec gravity;      // (3,) world [m/s^2]
-  Mat stop;         // (7, n): k0, k1, c0, c1, xmin, xmax, preload
+  Mat stop;         // (8, n): k0, k1, c0, c1, xmin, xmax, preload, c1b (c1 while unloading)
   Vec band;         // (n,) rate band of the smooth-zero unloading
   int unloading = 2;  // 0 zero, 1 smooth zero, 2 elastic
   bool muscles = false;

@@ -45,8 +45,6 @@ _JOINT_TYPES = {"JointModelFreeFlyer": 0, "JointModelRX": 1, "JointModelRY": 2,
                 "JointModelRZ": 3, "JointModelPX": 4, "JointModelPY": 5, "JointModelPZ": 6}
 _COMPONENTS = {"rx": 1, "ry": 2, "rz": 3, "x": 4, "y": 5, "z": 6}
 _UNLOADING = {"zero": 0, "smooth_zero": 1, "elastic": 2}
-#: Whether the core reads the stop table's row 7 (c1b, pinneck.physics.tissue.recoil).
-_HAS_C1_BACK = False
 #: Attributes of a NeckSystem the core knows (a new feature adds one: then it falls back).
 KNOWN_ATTRIBUTES = frozenset({
     "neck", "tissue", "motion", "dynamics", "params", "unloading", "n", "preload", "muscles",
@@ -166,8 +164,6 @@ def unsupported(system: NeckSystem, options: IntegrationOptions | None = None) -
         return f"unloading {system.unloading.value!r} is not compiled"
     if system.unloading.value == "smooth_zero" and system.params.band is None:
         return "smooth_zero unloading without a rate band"
-    if system.params.c1_back is not None and not _HAS_C1_BACK:
-        return "an unloading damping (tissue.unloading_damping) is not compiled"
     motion = system.motion
     rotation = motion.rotation
     if type(rotation) is OffsetAngle:  # a start posture's torso pitch
