@@ -26,7 +26,12 @@
    * ``muscle_c0``: the ry damping the acting muscles add to every joint torso-head
      (``[muscles] joint_damping``, :mod:`pinneck.physics.muscle_damping`) [N·m·s/rad]; with it
      ``ry_c0`` and ``upper_c0`` are the passive tissue's, what the PMHS cases keep;
-     ``lateral_c0``: c0 of rx and rz [N·m·s/rad] (absent: ry's, ``ry_c0 + muscle_c0``).
+     ``lateral_c0``: c0 of rx and rz [N·m·s/rad] (absent: ry's, ``ry_c0 + muscle_c0``);
+   * ``muscle_c1``: the growth damping the acting muscles add beyond every ry stop torso-head
+     (``[muscles] joint_damping_growth``) [N·m·s/rad²]; with it ``ry_c1`` is the passive
+     tissue's; ``unloading_damping``: the fraction of the tissue's c1 kept while a stop
+     unloads (``[tissue] unloading_damping``, :mod:`pinneck.physics.tissue.recoil`) [-].
+     Absent (0 and 1), the set is the one without them.
 
    The other translation constants (y, z, and x's k0, c0, c1 and stops) are not fitted (see
    :data:`TRANSLATIONS`).
