@@ -163,7 +163,8 @@ def test_calibration_pool_gives_the_in_process_residuals() -> None:
     model = load_model("head_neck", lock="plane")
     tests = [load_nbdl(s) for s in ("1636", "1637")]
     channels = ("head_roty_deg", "head_ax_g")
-    points = [dict(start_point()), {k: v * 1.05 for k, v in start_point().items()}]
+    points = [dict(start_point()), {k: v * (1.05 if k != "unloading_damping" else 0.95)
+                                    for k, v in start_point().items()}]  # a fraction <= 1
     here = [evaluate(x, tests, channels, model, panjabi=False, method="CORE")
             for x in points]
     with SubjectPool(tests, workers=2) as pool:
