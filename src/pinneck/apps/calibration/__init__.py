@@ -16,7 +16,9 @@
      its k1 multiplied by this factor;
    * ``ry_k0``: neutral-zone stiffness of the subaxial levels (C2-C3 ... C7-T1), and
      ``upper_k0``, ``upper_c0``: k0 and c0 of the upper cervical joints (C0-C1, C1-C2; no
-     disc, their own ligaments);
+     disc, their own ligaments); ``upper_ext``, ``upper_ext_rot``: their extension stops,
+     ``upper_stiffen``: their own factor on k1 (absent: ``ry_stiffen``;
+     :mod:`pinneck.apps.calibration.upper`);
    * ``muscle_kp``, ``muscle_kd``, ``muscle_max``: the head-in-space postural muscles
      (:mod:`pinneck.physics.muscles`): gains on the head's rotation and angular velocity and the
      strength. Isolated segments have no muscles, so the Panjabi terms do not see them;

@@ -15,6 +15,7 @@ from typing import Any
 
 from pinneck.analysis.panjabi import panjabi_fits, stiffen
 from pinneck.analysis.validation import PANJABI_LEVEL_JOINTS
+from pinneck.apps.calibration.upper import stiffen_ry, upper_stops, upper_stops_note
 from pinneck.physics.tissue import TissueSet, Unloading, tissue_from_dict
 
 
@@ -55,7 +56,9 @@ class Parameter:
 #: muscle_axial_c 4500 N·s/m (with the tissue's 200 and 500: ten times the assumed damping;
 #: one-at-a-time probes, docs/validation.md "The 8 g angular acceleration (run 21)": the NBDL
 #: 8 g angular acceleration 0.637 -> 0.708), muscle_aref 250 m/s² (a probe: the 8 g head
-#: rotation 0.849 -> 0.859) and the stops' viscoelastic arm off (ry_g1 0).
+#: rotation 0.849 -> 0.859) and the stops' viscoelastic arm off (ry_g1 0). upper_stiffen and
+#: upper_ext_rot (issue 15, Nightingale 2007 at every moment) start where they change nothing:
+#: run 21's ry_stiffen (3.57, the factor every level had) and 1.
 DYNAMIC: tuple[Parameter, ...] = (
     Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
     Parameter("ry_c0", 0.5, 150.0, 1.39, True, "N·m·s/rad", "ry damping inside the range"),
@@ -105,6 +108,12 @@ DYNAMIC: tuple[Parameter, ...] = (
     Parameter("unloading_damping", 0.0, 1.0, 1.0, False, "-",
               "fraction of every stop's tissue c1 kept while it unloads (1: the seed's "
               "elastic law; pinneck.physics.tissue.recoil)"),
+    Parameter("upper_stiffen", 0.5, 30.0, 3.57, True, "-",
+              "factor on C0-C1 and C1-C2's Panjabi ry k1 (±1 N·m kept; absent: ry_stiffen; "
+              "pinneck.apps.calibration.upper)"),
+    Parameter("upper_ext_rot", 0.75, 1.0, 1.0, False, "-",
+              "C0-C1 and C1-C2 rotation at -1 N·m x this (after upper_ext; xmin moved): "
+              "the same fraction of both joints' Panjabi rotation"),
 )
 #: Reflex latency of the neck muscles after the sled's onset [s] (not fitted).
 REFLEX_DELAY_S = 0.07
@@ -169,12 +178,10 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     for (joint, comp), (fit, src) in fits.items():
         upper = joint in UPPER and comp == "ry"
         k0 = x["upper_k0"] if upper else x["ry_k0"]
-        if upper:  # the extension stop moved in (upper_ext < 1: a stiffer extension)
-            fit = dict(fit, xmin=fit["xmin"] * x.get("upper_ext", 1.0))
+        if upper:  # the stops moved in (upper_ext, upper_flex < 1: stiffer)
+            fit = upper_stops(fit, x)
         if comp == "ry":
-            vals = stiffen(fit, x["ry_stiffen"], k0)
-            note = (f"; k1 x ry_stiffen = {x['ry_stiffen']:.4g} with the stops moved to keep "
-                    f"the ±1 N·m rotations ({fit_note})")
+            vals, note = stiffen_ry(fit, x, k0, upper=upper, fit_note=fit_note)
         elif comp == "rx" and "rx_stiffen" in x:
             vals = stiffen(fit, x["rx_stiffen"])
             note = (f"; k1 x rx_stiffen = {x['rx_stiffen']:.4g} with the stops moved to keep "
@@ -184,8 +191,8 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
             vals = dict(fit)
             note = "; c0, c1 as ry (assumed, lateral/axial damping not measured)"
         own = {"c0": x["upper_c0"], "source": src + note + f"; k0, c0 {fit_note} (upper_k0, "
-               f"upper_c0: upper cervical spine); xmin of the Panjabi fit x upper_ext = "
-               f"{x.get('upper_ext', 1.0):.4g} ({fit_note}); c1 {fit_note} (ry_c1)"
+               f"upper_c0: upper cervical spine); " + upper_stops_note(x, fit_note)
+               + f"; c1 {fit_note} (ry_c1)"
                } if upper else {}
         dmp, dsc = (damp, dsrc) if comp == "ry" else (side, ssrc)
         joints.setdefault(joint, {})[comp] = {**vals, **dmp, "source": src + note + "; " + dsc,
