@@ -21,11 +21,11 @@ from pinneck.apps.calibration import DYNAMIC, UPPER, build_tissue, start_point, 
 
 SHIPPED = pinneck.__path__[0] + "/data/tissue/nbdl_calibrated.toml"
 NUMBERS = ("k0", "k1", "c0", "c1", "xmin", "xmax")
-#: The probe point of issue 15's Nightingale work (docs/validation.md, "Conflicts"): the upper
-#: joints' own stiffening and extension, the lower neck's neutral zone and stiffening; the
-#: other parameters at their start values.
-POINT = {"upper_stiffen": 2.0, "upper_ext": 1.0, "upper_ext_rot": 0.77, "upper_k0": 3.2,
-         "ry_k0": 6.7, "ry_stiffen": 3.0}
+#: The quasi-static part of issue 15's Nightingale probe point (docs/validation.md,
+#: "Nightingale 2007 at every moment"): the upper joints' extension and neutral zone, the
+#: subaxial discs' neutral zone and stiffening; the other parameters at their start values.
+POINT = {"upper_stiffen": 2.912, "upper_ext": 1.0, "upper_ext_rot": 0.77, "upper_k0": 3.2,
+         "ry_k0": 7.2, "ry_stiffen": 2.912}
 
 
 def _shipped() -> dict:
@@ -118,13 +118,15 @@ def _fit_theta(fit: dict, sign: float) -> float:
     return abs(quasi_static_rotation(law, sign))
 
 
-def test_segment_case_at_the_point_is_the_closed_form_of_the_law() -> None:
-    x = {**start_point(), **POINT}
+@pytest.mark.parametrize("upper", [POINT["upper_stiffen"], 2.0])
+def test_segment_case_at_the_point_is_the_closed_form_of_the_law(upper: float) -> None:
+    point = {**POINT, "upper_stiffen": upper}  # 2.0: the upper joints' own factor
+    x = {**start_point(), **point}
     case = load_case(next(p for p in bundled_cases() if "nightingale" in str(p)))
     rows = segment_rows(case, tissue=build_tissue(x))
     fits = panjabi_fits()
-    levels = {"OC-C2": [("c1_head", POINT["upper_stiffen"], POINT["upper_k0"]),
-                        ("c2_c1", POINT["upper_stiffen"], POINT["upper_k0"])],
+    levels = {"OC-C2": [("c1_head", upper, POINT["upper_k0"]),
+                        ("c2_c1", upper, POINT["upper_k0"])],
               "C4-C5": [("c5_c4", POINT["ry_stiffen"], POINT["ry_k0"])]}
     for label, joints in levels.items():
         for direction, sign in (("flex", 1.0), ("ext", -1.0)):
@@ -144,5 +146,5 @@ def test_segment_case_at_the_point_is_the_closed_form_of_the_law() -> None:
     # ... narrowly: OC-C2 extension at -0.98 N·m within 0.5 deg of its bound (Nightingale's
     # lower bound -25.0 deg against Panjabi's 0.75 x 31.9 = 23.9 deg at -1 N·m).
     ext = rows["OC-C2 ext"]
-    assert ext["model_deg"][1] - ext["lower_deg"][1] == pytest.approx(0.25, abs=0.25)
+    assert 0.0 < ext["model_deg"][1] - ext["lower_deg"][1] < 0.5
     assert np.all(np.diff(np.abs(ext["model_deg"])) > 0)
