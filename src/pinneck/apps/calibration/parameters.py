@@ -178,7 +178,7 @@ def tissue_dict(x: Mapping[str, float], *, unloading: Unloading | str = Unloadin
     for (joint, comp), (fit, src) in fits.items():
         upper = joint in UPPER and comp == "ry"
         k0 = x["upper_k0"] if upper else x["ry_k0"]
-        if upper:  # the stops moved in (upper_ext, upper_flex < 1: stiffer)
+        if upper:  # the extension stop moved in (upper_ext, upper_ext_rot < 1: stiffer)
             fit = upper_stops(fit, x)
         if comp == "ry":
             vals, note = stiffen_ry(fit, x, k0, upper=upper, fit_note=fit_note)
