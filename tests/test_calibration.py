@@ -192,3 +192,26 @@ def test_free_parameters_alone_move(tmp_path) -> None:
         args.func(args)
     assert err.value.source == "--free" and err.value.value == "stiffness"
     assert "ry_stiffen" in str(err.value)
+
+
+def test_acceptance_objective_penalises_time_outside_a_corridor() -> None:
+    """A corridor case with inside_threshold (Kang frontal) adds, with acceptance,
+    SHORTFALL_WEIGHT x (threshold - time inside) for each channel short of it, and nothing
+    for the others (the case alone: a series of one, weight 1)."""
+    from importlib.resources import files
+
+    from pinneck.analysis.validation.case import load_case
+    from pinneck.analysis.validation.run_case import rate_case
+    from pinneck.apps.calibration.cases import SHORTFALL_WEIGHT as W
+    from pinneck.apps.calibration.cases import case_residuals
+
+    case = load_case(files("pinneck") / "data" / "cases" / "kang2018_front.toml")
+    tissue = load_tissue()
+    plain = case_residuals(tissue, [case], acceptance=False)[0]
+    full = case_residuals(tissue, [case], acceptance=True)[0]
+    thr = float(case.table["inside_threshold"])
+    rows = rate_case(case, tissue=tissue)
+    expected = [W * max(thr - float(r["inside_band"]), 0.0) for r in rows.values()]
+    assert any(e > 0 for e in expected)  # the shipped set misses some channel (Fx)
+    assert full[:len(plain)] == plain
+    assert full[-len(expected):] == pytest.approx(expected)

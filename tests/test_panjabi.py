@@ -76,3 +76,31 @@ def test_sign_convention_flexion_positive() -> None:
     c0c1 = rows["C0C1"]
     assert c0c1.model_rad[np.argmax(c0c1.moment_nm)] > 0
     assert math.degrees(c0c1.model_rad[np.argmin(c0c1.moment_nm)]) < -10  # extension ~-20 deg
+
+
+
+def test_tolerance_shortfalls_measure_the_excess_beyond_twenty_five_percent() -> None:
+    """Zero for the shipped set (within 25 % everywhere); with C4-C5's flexion stop moved out
+    so that its +1 N·m rotation is 1.4 x Panjabi's, that level reads 0.4 - 0.25 = 0.15."""
+    import tomllib
+    from importlib.resources import files
+
+    from pinneck.analysis.panjabi import tolerance_shortfalls
+    from pinneck.physics.tissue import tissue_from_dict
+
+    assert tolerance_shortfalls(load_tissue()) == [0.0] * (len(PANJABI_PLANES) * 7 * 2)
+    shipped = files("pinneck") / "data" / "tissue" / "nbdl_calibrated.toml"
+    data = tomllib.loads(shipped.read_text())
+    ry = data["joints"]["c5_c4"]["ry"]
+    p = ComponentParams(ry["k0"], ry["k1"], 0.0, 0.0, ry["xmin"], ry["xmax"])
+    level = load_panjabi("flexion-extension").levels["C4C5"]
+    m, r = loaded_points(level)
+    i = int(np.argmax(m))
+    # Beyond the stop the rotation at 1 N·m grows one for one with xmax (k1 (x - s) x = 1 - k0 x
+    # is solved again below, so the 1.4 need not be exact here).
+    ry["xmax"] = ry["xmax"] + 0.4 * float(r[i]) + (float(r[i]) - quasi_static_rotation(p, m[i]))
+    lax = tissue_from_dict(data, source="<test>")
+    row = next(row for row in virtual_test(lax, ("flexion-extension",)) if row.level == "C4C5")
+    got = tolerance_shortfalls(lax)
+    assert max(got) == pytest.approx(abs(row.error_at(1.0)) - TOLERANCE)
+    assert 0.1 < max(got) < 0.2 and sum(g > 0 for g in got) == 1

@@ -178,11 +178,13 @@ def test_calibration_parameters_split_c1_and_set_beta() -> None:
 def test_the_split_leaves_a_live_run_unchanged() -> None:
     """With beta = 1, tissue c1 = a and muscles' growth b equal tissue c1 = a + b for a run
     with the muscles acting (the NBDL cases): two formulations, one motion."""
-    x = _shipped_point()
+    x = {**_shipped_point(), "unloading_damping": 1.0}
     neck = pinneck.load_model("head_neck", lock="plane")
     opts = IntegrationOptions(t_end=0.12, rtol=1e-7, atol=1e-9, method="BDF")
     whole = tissue_from_dict(tissue_dict(x))
-    split = tissue_from_dict(tissue_dict({**x, "ry_c1": x["ry_c1"] - 700.0, "muscle_c1": 700.0}))
+    moved = 0.5 * x["ry_c1"]  # half the tissue's growth damping given to the muscles
+    split = tissue_from_dict(tissue_dict({**x, "ry_c1": x["ry_c1"] - moved,
+                                          "muscle_c1": x.get("muscle_c1", 0.0) + moved}))
     a = pinneck.simulate(neck, whole, SLED, options=opts)
     b = pinneck.simulate(neck, split, SLED, options=opts)
     np.testing.assert_allclose(a["head.rot.y"], b["head.rot.y"], rtol=0, atol=1e-7)

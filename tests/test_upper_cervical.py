@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ from pinneck.analysis.validation.case import bundled_cases, load_case
 from pinneck.analysis.validation.segments import segment_rows
 from pinneck.apps.calibration import DYNAMIC, UPPER, build_tissue, start_point, tissue_dict
 
-SHIPPED = pinneck.__path__[0] + "/data/tissue/nbdl_calibrated.toml"
+SHIPPED = Path(pinneck.__file__).parent / "data" / "tissue" / "nbdl_calibrated.toml"
 NUMBERS = ("k0", "k1", "c0", "c1", "xmin", "xmax")
 #: The quasi-static part of issue 15's Nightingale probe point (docs/validation.md,
 #: "Nightingale 2007 at every moment"): the upper joints' extension and neutral zone, the
@@ -41,12 +42,12 @@ def _numbers(data: dict) -> dict[tuple[str, str], tuple[float, ...]]:
 def test_a_set_without_the_new_parameters_is_reproduced_bit_for_bit() -> None:
     shipped = _shipped()
     x = dict(shipped["provenance"]["parameters"])
-    assert "upper_stiffen" not in x and "upper_ext_rot" not in x  # written before them
-    built = tissue_dict(x)
-    assert _numbers(built) == _numbers(shipped)
-    # The new parameters at their neutral values (upper_stiffen = ry_stiffen, 1) change nothing.
-    same = tissue_dict({**x, "upper_stiffen": x["ry_stiffen"], "upper_ext_rot": 1.0})
-    assert _numbers(same) == _numbers(shipped)
+    assert _numbers(tissue_dict(x)) == _numbers(shipped)  # the provenance rebuilds the set
+    # Without the two parameters (a set written before them), and with them at their neutral
+    # values (upper_stiffen = ry_stiffen, upper_ext_rot = 1), the same set, bit for bit.
+    old = {k: v for k, v in x.items() if k not in ("upper_stiffen", "upper_ext_rot")}
+    same = tissue_dict({**old, "upper_stiffen": old["ry_stiffen"], "upper_ext_rot": 1.0})
+    assert _numbers(same) == _numbers(tissue_dict(old))
 
 
 def test_new_parameters_are_dynamic_with_bounds_and_units() -> None:
@@ -77,7 +78,9 @@ def test_upper_stiffen_acts_on_the_upper_joints_alone() -> None:
 
 @pytest.mark.parametrize("factor", [0.75, 0.9])
 def test_upper_ext_rot_takes_the_same_fraction_of_both_rotations(factor: float) -> None:
-    x = {**start_point(), "upper_ext": 1.0}
+    # upper_k0 2.408 N·m/rad (run 21's): -1 N·m beyond both joints' stops, where the factor
+    # applies (with a k0 above 1 / rotation the joint holds -1 N·m inside its free range).
+    x = {**start_point(), "upper_ext": 1.0, "upper_ext_rot": 1.0, "upper_k0": 2.408}
     base = build_tissue(x)
     moved = build_tissue({**x, "upper_ext_rot": factor})
     for joint in UPPER:

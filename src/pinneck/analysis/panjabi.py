@@ -205,6 +205,16 @@ def stiffen(fit: Mapping[str, float], factor: float, k0: float | None = None
     return out
 
 
+def tolerance_shortfalls(tissue: TissueSet) -> list[float]:
+    """How far each level's rotation at ±1 N·m is beyond :data:`TOLERANCE`, every plane [-].
+
+    One entry per level, plane and sign: max(|relative error| − TOLERANCE, 0), so all are 0
+    when the acceptance "within 25 % at ±1 N·m" is met (the fit's penalty of it).
+    """
+    return [max(abs(row.error_at(sign)) - TOLERANCE, 0.0)
+            for row in virtual_test(tissue) for sign in (1.0, -1.0)]
+
+
 def panjabi_residuals(tissue: TissueSet, weight: float = 0.2) -> list[float]:
     """Weighted relative rotation errors of the ry levels at every loaded Panjabi moment."""
     out: list[float] = []

@@ -11,7 +11,9 @@ the candidate tissue set and returns the residuals the search minimises:
   series: each channel's mean over its cases) below the case's threshold, and for each
   channel named in a series' ``peak_channels``, ``SHORTFALL_WEIGHT x`` each case's model peak
   outside the range of the series' reference peaks, over ``PEAK_SCALE_DEG`` (the peak-range
-  criterion of the NBDL acceptance), divided by ``sqrt(n)``.
+  criterion of the NBDL acceptance), divided by ``sqrt(n)``; for a case with an
+  ``inside_threshold`` (a corridor case: "inside the corridor most of the time"),
+  ``SHORTFALL_WEIGHT x`` each channel's time fraction inside the corridor short of it.
 
 A case whose integration fails scores 0 on every channel.
 """
@@ -73,6 +75,12 @@ def case_residuals(tissue: Any, cases: Sequence[ValidationCase], *,
             thr = first.thresholds.get(g)
             if thr is not None:
                 res.append(SHORTFALL_WEIGHT * max(thr - float(np.mean(values)), 0.0))
+        for case in members:
+            inside_thr = case.table.get("inside_threshold")
+            if inside_thr is not None:
+                res += [w * SHORTFALL_WEIGHT * max(float(inside_thr) - float(r["inside_band"]),
+                                                   0.0)
+                        for r in rows[case.name].values() if "inside_band" in r]
         for label in first.table.get("peak_channels", []):
             ref = [float(rows[c.name][label]["peak_reference"]) for c in members]
             lo, hi = min(ref), max(ref)

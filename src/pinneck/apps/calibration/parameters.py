@@ -56,62 +56,69 @@ class Parameter:
 #: muscle_axial_c 4500 N·s/m (with the tissue's 200 and 500: ten times the assumed damping;
 #: one-at-a-time probes, docs/validation.md "The 8 g angular acceleration (run 21)": the NBDL
 #: 8 g angular acceleration 0.637 -> 0.708), muscle_aref 250 m/s² (a probe: the 8 g head
-#: rotation 0.849 -> 0.859) and the stops' viscoelastic arm off (ry_g1 0). upper_stiffen and
-#: upper_ext_rot (issue 15, Nightingale 2007 at every moment) start where they change nothing:
-#: run 21's ry_stiffen (3.57, the factor every level had) and 1.
+#: rotation 0.849 -> 0.859) and the stops' viscoelastic arm off (ry_g1 0). Run 22 starts at
+#: run 21's best (to 4 digits) with two probe points merged (docs/validation.md, "Nightingale
+#: 2007 at every moment" and "Kang frontal: the stops' recoil and the muscles' share of c1"):
+#: the upper cervical joints' extension as one fraction of both rotations (upper_ext_rot
+#: 0.77, upper_ext 1), upper_k0 3.2 N·m/rad, the discs' neutral-zone stiffness ry_k0
+#: 7.2 N·m/rad, ry_stiffen and upper_stiffen 2.912, ry_c0 1.062, upper_c0 4.46, muscle_max
+#: 26.73 N·m, muscle_tone 0.5266;
+#: the stops' growth damping split into the tissue's ry_c1 600 and the muscles' muscle_c1 688
+#: N·m·s/rad² (the volunteers keep 1288), none of the tissue's kept while a stop recoils
+#: (unloading_damping 0), and muscle_kd 14 N·m·s/rad (the 8 g head rotation back over 0.85).
 DYNAMIC: tuple[Parameter, ...] = (
-    Parameter("ry_k0", 0.05, 40.0, 0.8349, True, "N·m/rad", "ry stiffness inside the range"),
-    Parameter("ry_c0", 0.5, 150.0, 1.39, True, "N·m·s/rad", "ry damping inside the range"),
-    Parameter("ry_c1", 1.0, 5000.0, 1284.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
-    Parameter("ry_stiffen", 0.5, 30.0, 2.438, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
+    Parameter("ry_k0", 0.05, 40.0, 7.2, True, "N·m/rad", "ry stiffness inside the range"),
+    Parameter("ry_c0", 0.5, 150.0, 1.062, True, "N·m·s/rad", "ry damping inside the range"),
+    Parameter("ry_c1", 1.0, 5000.0, 600.0, True, "N·m·s/rad²", "ry damping growth beyond a stop"),
+    Parameter("ry_stiffen", 0.5, 30.0, 2.912, True, "-", "factor on Panjabi ry k1 (±1 N·m kept)"),
     Parameter("t1_scale", 0.2, 10.0, 7.846, True, "-", "C7-T1 ry k1 / C6-C7 ry k1"),
-    Parameter("upper_k0", 0.05, 40.0, 2.408, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
-    Parameter("upper_c0", 0.5, 150.0, 4.5, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
+    Parameter("upper_k0", 0.05, 40.0, 3.2, True, "N·m/rad", "ry k0 of C0-C1 and C1-C2"),
+    Parameter("upper_c0", 0.5, 150.0, 4.46, True, "N·m·s/rad", "ry c0 of C0-C1 and C1-C2"),
     Parameter("muscle_kp", 10.0, 5000.0, 118.5, True, "N·m/rad", "muscles: head-in-space gain"),
-    Parameter("muscle_kd", 0.5, 100.0, 11.57, True, "N·m·s/rad", "muscles: head rate gain"),
-    Parameter("muscle_max", 5.0, 100.0, 26.11, True, "N·m",
+    Parameter("muscle_kd", 0.5, 100.0, 14.0, True, "N·m·s/rad", "muscles: head rate gain"),
+    Parameter("muscle_max", 5.0, 100.0, 26.73, True, "N·m",
               "muscles: strength at full activation"),
     Parameter("shear_k1", 1.0e6, 1.0e9, 5.896e7, True, "N/m²",
               "x (antero-posterior) shear stiffening beyond ±1 mm, every joint"),
-    Parameter("upper_ext", 0.75, 1.0, 0.7791, False, "-",
+    Parameter("upper_ext", 0.75, 1.0, 1.0, False, "-",
               "C0-C1 and C1-C2 extension stop (xmin) x this: Panjabi's upper-cervical "
               "extension is 1.7 x Nightingale's OC-C2 at -1 N·m"),
-    Parameter("muscle_tone", 0.05, 1.0, 0.5137, True, "-",
+    Parameter("muscle_tone", 0.05, 1.0, 0.5266, True, "-",
               "muscles: activation before the reflex (pinneck.physics.activation)"),
-    Parameter("muscle_aref", 5.0, 500.0, 250.0, True, "m/s²",
+    Parameter("muscle_aref", 5.0, 500.0, 260.5, True, "m/s²",
               "muscles: pulse acceleration exciting the reflex to tanh(1) of its range"),
     Parameter("rx_stiffen", 0.5, 30.0, 3.0, True, "-",
               "factor on Panjabi rx k1 (lateral bending; ±1 N·m kept)"),
     Parameter("shear_y_k1", 1.0e6, 1.0e9, 8.0e6, True, "N/m²",
               "y (lateral) shear stiffening beyond ±1 mm, every joint"),
-    Parameter("muscle_c0", 0.0, 20.0, 4.3, False, "N·m·s/rad",
+    Parameter("muscle_c0", 0.0, 20.0, 5.058, False, "N·m·s/rad",
               "muscles: ry damping they add to every joint torso-head while they act "
               "(ry_c0, upper_c0: the passive tissue's; pinneck.physics.muscle_damping)"),
-    Parameter("lateral_c0", 0.5, 150.0, 5.69, True, "N·m·s/rad",
+    Parameter("lateral_c0", 0.5, 150.0, 5.971, True, "N·m·s/rad",
               "rx, rz damping inside the range (absent: as ry, ry_c0 + muscle_c0)"),
     Parameter("shear_c0", 20.0, 2.0e4, 200.0, True, "N·s/m",
               "x (antero-posterior) shear damping of the tissue, every joint (c0 of x)"),
     Parameter("axial_c0", 50.0, 5.0e4, 500.0, True, "N·s/m",
               "z (axial) damping of the tissue, every joint (c0 of z)"),
-    Parameter("muscle_shear_c", 10.0, 2.0e4, 1800.0, True, "N·s/m",
+    Parameter("muscle_shear_c", 10.0, 2.0e4, 1511.0, True, "N·s/m",
               "muscles: damping they add to every joint's x shear when they act"),
-    Parameter("muscle_axial_c", 10.0, 5.0e4, 4500.0, True, "N·s/m",
+    Parameter("muscle_axial_c", 10.0, 5.0e4, 8281.0, True, "N·s/m",
               "muscles: damping they add to every joint's z (axial) translation"),
     Parameter("ry_g1", 0.0, 10.0, 0.0, False, "-",
               "every ry stop's viscoelastic arm: relaxation strength g1 (0: none; "
               "pinneck.physics.tissue.visco)"),
-    Parameter("ry_tau1", 0.003, 0.3, 0.03, True, "s",
+    Parameter("ry_tau1", 0.003, 0.3, 0.03351, True, "s",
               "every ry stop's viscoelastic arm: relaxation time tau1"),
-    Parameter("muscle_c1", 0.0, 5000.0, 0.0, False, "N·m·s/rad²",
+    Parameter("muscle_c1", 0.0, 5000.0, 688.0, False, "N·m·s/rad²",
               "muscles: growth damping they add beyond every ry stop torso-head while they "
               "act (ry_c1: the passive tissue's; pinneck.physics.muscle_damping)"),
-    Parameter("unloading_damping", 0.0, 1.0, 1.0, False, "-",
+    Parameter("unloading_damping", 0.0, 1.0, 0.0, False, "-",
               "fraction of every stop's tissue c1 kept while it unloads (1: the seed's "
               "elastic law; pinneck.physics.tissue.recoil)"),
-    Parameter("upper_stiffen", 0.5, 30.0, 3.57, True, "-",
+    Parameter("upper_stiffen", 0.5, 30.0, 2.912, True, "-",
               "factor on C0-C1 and C1-C2's Panjabi ry k1 (±1 N·m kept; absent: ry_stiffen; "
               "pinneck.apps.calibration.upper)"),
-    Parameter("upper_ext_rot", 0.75, 1.0, 1.0, False, "-",
+    Parameter("upper_ext_rot", 0.75, 1.0, 0.77, False, "-",
               "C0-C1 and C1-C2 rotation at -1 N·m x this (after upper_ext; xmin moved): "
               "the same fraction of both joints' Panjabi rotation"),
 )

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pinneck.analysis.panjabi import panjabi_residuals
+from pinneck.analysis.panjabi import panjabi_residuals, tolerance_shortfalls
 from pinneck.apps.calibration.parameters import (
     DYNAMIC,
     build_tissue,
@@ -52,7 +52,9 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
     With ``thresholds`` (channel -> minimum overall rating), each rating below its threshold
     adds the residual ``SHORTFALL_WEIGHT`` x (threshold − rating), and each subject's peak head
     rotation outside the range of the tests' own peaks adds ``SHORTFALL_WEIGHT`` x (distance
-    outside / :data:`PEAK_SCALE_DEG`): the peak-range criterion of issue 3. ``method``: the
+    outside / :data:`PEAK_SCALE_DEG`): the peak-range criterion of issue 3; with ``panjabi``
+    too, each level's rotation at ±1 N·m beyond Panjabi's 25 % adds ``SHORTFALL_WEIGHT`` x
+    the excess (:func:`pinneck.analysis.panjabi.tolerance_shortfalls`). ``method``: the
     integration method of the NBDL runs (default: :data:`pinneck.analysis.nbdl.NBDL_OPTIONS`'s).
     ``cases``: validation cases (:class:`pinneck.analysis.validation.case.ValidationCase`) whose
     residuals (:func:`pinneck.apps.calibration.cases.case_residuals`, with ``thresholds``' switch
@@ -102,6 +104,8 @@ def evaluate(x: Mapping[str, float], tests: list[Any], channels: tuple[str, ...]
                       if "head_roty_deg" in p})
     pres = panjabi_residuals(tissue) if panjabi else []
     prms = float(np.sqrt(np.mean(np.square(pres)))) / 0.2 if pres else float("nan")
+    if panjabi and thresholds is not None:  # the acceptance: every level within 25 % at ±1 N·m
+        res += [SHORTFALL_WEIGHT * s for s in tolerance_shortfalls(tissue)]
     allres = res + pres
     cost = float(np.sum(np.square(allres)))
     return allres, Evaluation(dict(x), cost, ratings, prms, failed, peaks)
@@ -227,8 +231,10 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
         **({"cases": [str(c.path.name) for c in case_list],
             "case_objective": "per case channel (1 - ISO/TS 18571 overall)/sqrt(cases in its "
                               "series); with --acceptance, 10 x each group's (series') shortfall "
-                              "below the case's threshold and 10 x each series peak outside the "
-                              "series' range / 10 deg / sqrt(n) (pinneck.apps.calibration.cases)"}
+                              "below the case's threshold, 10 x each series peak outside the "
+                              "series' range / 10 deg / sqrt(n) and 10 x each corridor channel's "
+                              "time inside short of the case's inside_threshold / sqrt(n) "
+                              "(pinneck.apps.calibration.cases)"}
            if case_list else {}),
         "objective": "sum of squares of (1 - ISO/TS 18571 overall rating) per subject and "
                      "channel" + (" + (0.2 x relative Panjabi flexion-extension rotation "
@@ -236,7 +242,9 @@ def calibrate(subjects: list[str], channels: tuple[str, ...], *, panjabi: bool =
                      + (f" + ({SHORTFALL_WEIGHT:g} x shortfall below the thresholds "
                         f"{dict(thresholds)})^2 + ({SHORTFALL_WEIGHT:g} x peak head rotation "
                         f"outside the subjects' range / {PEAK_SCALE_DEG:g} deg)^2 per subject"
-                        if thresholds else ""),
+                        if thresholds else "")
+                     + (f" + ({SHORTFALL_WEIGHT:g} x each Panjabi level's rotation error at "
+                        "±1 N·m beyond 25 %)^2" if thresholds and panjabi else ""),
         "method": f"seeded Latin hypercube ({n_init} points incl. start) + Nelder-Mead, "
                   f"seed {seed}, budget {budget} evaluations"
                   + ("" if free is None else ", free: " + ", ".join(p.name for p in searched)
