@@ -88,14 +88,14 @@ def test_response_columns_and_units(run_dir) -> None:
 
 #: Issue-3 thresholds the shipped set no longer meets, with the rating it gets: the set is
 #: fitted to every validation case at once (issue 15, docs/validation.md, "Calibration over
-#: the catalogue"; runs 20 and 21), and this one 15 g subject's head rotation went from 0.850
-#: (run 19) to 0.784 (run 20) and 0.791 (run 21; 1635's angular acceleration, run 19's miss at
-#: 0.598, is 0.691).
-KNOWN_MISSES = {("1637", "head_roty_deg"): 0.791}
+#: the catalogue"; runs 20 to 22), and this one 15 g subject's head rotation went from 0.850
+#: (run 19) to 0.784 (run 20), 0.791 (run 21) and 0.787 (run 22; 1635's angular acceleration,
+#: run 19's miss at 0.598, is 0.682).
+KNOWN_MISSES = {("1637", "head_roty_deg"): 0.787}
 #: Subjects whose peak head rotation the shipped set puts outside the four subjects' range
 #: (the acceptance asks for most subjects inside), with how far outside [deg]: none since run
 #: 21 (run 20's 1637 peaked at 92.7 deg, 0.3 deg above the range's top, 92.4; run 21's at
-#: 92.3 deg, docs/validation.md).
+#: 92.3 deg, run 22's at 92.2, docs/validation.md).
 KNOWN_PEAK_MISSES: dict[str, float] = {}
 
 

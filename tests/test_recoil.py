@@ -144,11 +144,12 @@ def test_absent_keys_reproduce_todays_set() -> None:
     assert tissue_dict(today) == tissue_dict({**today, "muscle_c1": 0.0,
                                               "unloading_damping": 1.0})
     assert "unloading_damping" not in tissue_dict(today)["tissue"]
-    shipped = pinneck.load_tissue("nbdl_calibrated")
-    assert shipped.unloading_damping == 1.0
-    assert shipped.muscles is not None and shipped.muscles.joint_damping_growth == 0.0
+    # a set written without the keys (run 21's and before) reads as beta = 1, no growth
+    older = tissue_from_dict(tissue_dict(today))
+    assert older.unloading_damping == 1.0
+    assert older.muscles is not None and older.muscles.joint_damping_growth == 0.0
     neck = pinneck.load_model("head_neck")
-    arrays = shipped.arrays_for(neck)
+    arrays = older.arrays_for(neck)
     assert arrays.c1_back is None
     ev = StopLawEvaluator(arrays, Unloading.ELASTIC)
     np.testing.assert_array_equal(ev._table[7], ev._table[3])
