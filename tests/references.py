@@ -5,12 +5,21 @@ Imported by the tests as ``references`` (pytest puts ``tests/`` on ``sys.path``)
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import pytest
 
 from pinneck.exceptions import InputError
+from pinneck.physics import core
+
+#: CI sets PINNECK_REQUIRE_CORE=1: then a missing compiled core fails the core's tests
+#: instead of skipping them.
+REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
+#: Marks a test that needs the compiled core (skipped without it, unless REQUIRED).
+needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
+                                reason=f"compiled core not built: {core.why_unavailable()}")
 
 
 def dtw_path_cell_by_cell(x: Sequence[float], y: Sequence[float],

@@ -16,7 +16,6 @@ unless PINNECK_REQUIRE_CORE=1 (as in .ci/run).
 
 from __future__ import annotations
 
-import os
 import threading
 from dataclasses import replace
 
@@ -32,10 +31,8 @@ from pinneck.physics.excitation import AngleProfile, HalfSine, TorsoMotion, Zero
 from pinneck.physics.scenario import load_scenario
 from pinneck.physics.simulate import IntegrationOptions, NeckSystem
 from pinneck.physics.tissue import Unloading
+from references import REQUIRED, needs_core
 
-REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
-needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
-                                reason=f"compiled core not built: {core.why_unavailable()}")
 SLED = TorsoMotion(translation=(HalfSine(-100.0, 0.06), ZeroProfile(), ZeroProfile()))
 T = np.array([0.0, 0.004, 0.0101, 0.05, 0.12])
 TURN = TorsoMotion(translation=(HalfSine(-80.0, 0.05), ZeroProfile(), HalfSine(20.0, 0.03)),

@@ -10,7 +10,6 @@ extension is not built these tests are skipped, unless PINNECK_REQUIRE_CORE=1 (.
 
 from __future__ import annotations
 
-import os
 from dataclasses import replace
 from importlib.resources import files
 from pathlib import Path
@@ -23,10 +22,7 @@ from pinneck.physics import core, cvode
 from pinneck.physics.excitation import HalfSine, TorsoMotion, ZeroProfile
 from pinneck.physics.scenario import load_scenario
 from pinneck.physics.simulate import IntegrationOptions, NeckSystem
-
-REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
-needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
-                                reason=f"compiled core not built: {core.why_unavailable()}")
+from references import needs_core
 
 
 @needs_core

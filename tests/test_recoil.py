@@ -11,7 +11,6 @@ bit for bit (the calibration's dict, the stop arrays and the core's table).
 from __future__ import annotations
 
 import math
-import os
 import tomllib
 from dataclasses import replace
 from pathlib import Path
@@ -37,11 +36,8 @@ from pinneck.physics.tissue import (
     tissue_from_dict,
 )
 from pinneck.physics.tissue.law import StopLawEvaluator
-from references import assert_error_names
+from references import assert_error_names, needs_core
 
-REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
-needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
-                                reason=f"compiled core not built: {core.why_unavailable()}")
 SLED = TorsoMotion(translation=(HalfSine(-120.0, 0.06), ZeroProfile(), ZeroProfile()))
 SHIPPED = Path(pinneck.__file__).parent / "data" / "tissue" / "nbdl_calibrated.toml"
 

@@ -34,10 +34,8 @@ from pinneck.physics.tissue.visco import (
     relaxation,
     stop_moment,
 )
+from references import needs_core
 
-REQUIRED = os.environ.get("PINNECK_REQUIRE_CORE") == "1"
-needs_core = pytest.mark.skipif(not core.available() and not REQUIRED,
-                                reason=f"compiled core not built: {core.why_unavailable()}")
 SLED = TorsoMotion(translation=(HalfSine(-120.0, 0.06), ZeroProfile(), ZeroProfile()))
 
 
