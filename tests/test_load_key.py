@@ -23,7 +23,7 @@ def test_bundled_table_colours_every_drawn_joint(main_job):
     loads = run_loads(load_run(main_job.folder))
     shown, folded = load_key(loads, DRAWN)
     assert not any("no tolerance" in line for line in shown)
-    # the largest load ratio of the main job (0.39 with run 21's set, 0.4 before) and where
+    # the largest load ratio of the main job (0.40 with run 22's set, 0.39 with run 21's) and where
     assert re.match(r"<p>peak 0\.\d+: condyles C0-C1", shown[0]), shown[0]
     assert "limits of force_z, force_x, moment_y at C0-C1" in folded
     assert "limits of force_z at C1-C2, C2-C3, C3-C4, C4-C5, C5-C6, C6-C7, C7-T1" in folded
