@@ -186,6 +186,24 @@ def panjabi_fits() -> dict[tuple[str, str], tuple[dict[str, float], str]]:
     return out
 
 
+def stop_for_rotation(fit: Mapping[str, float], sign: float, rotation: float) -> float:
+    """The stop (xmin or xmax) at which the fit's law rotates ``rotation`` at ``sign`` N·m.
+
+    Beyond the stop s, k0 θ + k1 (θ − s) θ = 1 ⇒ s = θ − (1 − k0 θ)/(k1 θ), kept on its side
+    of the origin (:func:`stiffen` places both stops with it).
+
+    Args:
+        fit: ``{"k0", "k1", "xmin", "xmax"}`` [N·m/rad, N·m/rad², rad].
+        sign: +1 (flexion, xmax) or -1 (extension, xmin).
+        rotation: The rotation's magnitude at 1 N·m [rad] (> 0).
+
+    Returns:
+        The stop [rad], signed as its side (xmax >= 0, xmin <= 0).
+    """
+    th = rotation
+    return sign * max(th - (1.0 - fit["k0"] * th) / (fit["k1"] * th), 0.0)
+
+
 def stiffen(fit: Mapping[str, float], factor: float, k0: float | None = None
             ) -> dict[str, float]:
     """Multiply k1 by ``factor``, set k0, and move both stops to keep the ±1 N·m rotations.
@@ -200,8 +218,7 @@ def stiffen(fit: Mapping[str, float], factor: float, k0: float | None = None
     k1 = fit["k1"] * factor
     out = dict(fit, k0=k0_new, k1=k1)
     for key, sign in (("xmax", 1.0), ("xmin", -1.0)):
-        th = theta[sign]
-        out[key] = sign * max(th - (1.0 - k0_new * th) / (k1 * th), 0.0)
+        out[key] = stop_for_rotation(out, sign, theta[sign])
     return out
 
 

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from pinneck.analysis.panjabi import quasi_static_rotation, stiffen
+from pinneck.analysis.panjabi import quasi_static_rotation, stiffen, stop_for_rotation
 from pinneck.physics.tissue import ComponentParams
 
 
@@ -35,31 +35,14 @@ def upper_stiffen(x: Mapping[str, float]) -> float:
     return float(x.get("upper_stiffen", x["ry_stiffen"]))
 
 
-def stop_for_rotation(fit: Mapping[str, float], sign: float, rotation: float) -> float:
-    """The stop (xmin or xmax) at which the fit's law rotates ``rotation`` at ``sign`` N·m.
-
-    Beyond the stop s, k0 θ + k1 (θ − s) θ = 1 ⇒ s = θ − (1 − k0 θ)/(k1 θ) (the relation
-    :func:`pinneck.analysis.panjabi.stiffen` uses), kept on its side of the origin.
-
-    Args:
-        fit: ``{"k0", "k1", "xmin", "xmax"}`` [N·m/rad, N·m/rad², rad].
-        sign: +1 (flexion, xmax) or -1 (extension, xmin).
-        rotation: The rotation's magnitude at 1 N·m [rad] (> 0).
-
-    Returns:
-        The stop [rad], signed as its side (xmax >= 0, xmin <= 0).
-    """
-    th = rotation
-    return sign * max(th - (1.0 - fit["k0"] * th) / (fit["k1"] * th), 0.0)
-
-
 def upper_stops(fit: Mapping[str, float], x: Mapping[str, float]) -> dict[str, float]:
     """An upper joint's Panjabi ry fit with its extension stop moved by the upper parameters.
 
     First xmin x ``upper_ext`` (absent: 1); then, unless ``upper_ext_rot`` is absent or 1,
     the rotation of that fit at -1 N·m times ``upper_ext_rot``, its xmin moved to give it
-    (:func:`stop_for_rotation`): both joints then rotate the same fraction of their fit's
-    rotation at -1 N·m, the quantity Panjabi's acceptance (within 25 %) measures.
+    (:func:`pinneck.analysis.panjabi.stop_for_rotation`): both joints then rotate the same
+    fraction of their fit's rotation at -1 N·m, the quantity Panjabi's acceptance (within
+    25 %) measures.
 
     Args:
         fit: ``{"k0", "k1", "xmin", "xmax"}`` of the Panjabi fit [N·m/rad, N·m/rad², rad].
