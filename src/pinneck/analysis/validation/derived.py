@@ -121,12 +121,40 @@ def model_signal(result: Result, spec: Mapping[str, object], *, source: str
         values = values - np.asarray(result[str(spec["minus"])])
     if spec.get("zero_start", False):
         values = values - values[0]
+    flip, sign, unit_si = reference_conversion(spec, source=source)
+    return sign * (flip * values) / unit_si
+
+
+def reference_conversion(spec: Mapping[str, object], *, source: str
+                         ) -> tuple[float, float, float]:
+    """How a model quantity [SI, pinneck frame] becomes the reference's: (flip, sign, unit).
+
+    The reference's value is ``sign * (flip * model) / unit``: ``flip`` is -1 for the y and z
+    components in ``frame = "sae_j211"`` (else 1), ``sign`` the channel's ``sign``, ``unit``
+    the SI value of one reference unit. :func:`reference_to_model` inverts it.
+
+    Raises:
+        InputError: An unknown frame or unit (the message names the channel).
+    """
+    name = str(spec["model"])
+    axis = _axis_of(name)
+    key = f"channels.{spec.get('label', name)}"
     frame = spec.get("frame", "pinneck")
     if frame not in FRAMES:
         raise InputError(source, f"{key}.frame", frame, "one of " + ", ".join(FRAMES))
-    if frame == "sae_j211" and axis.lstrip("r") in ("y", "z"):
-        values = -values
+    flip = -1.0 if frame == "sae_j211" and axis.lstrip("r") in ("y", "z") else 1.0
     unit = str(spec.get("unit", "1"))
     if unit not in UNITS:
         raise InputError(source, f"{key}.unit", unit, "one of " + ", ".join(UNITS))
-    return float(spec.get("sign", 1.0)) * values / UNITS[unit]  # type: ignore[arg-type]
+    return flip, float(spec.get("sign", 1.0)), UNITS[unit]  # type: ignore[arg-type]
+
+
+def reference_to_model(values: NDArray[np.float64], spec: Mapping[str, object], *,
+                       source: str) -> NDArray[np.float64]:
+    """A reference's values brought to SI and pinneck's frame.
+
+    The inverse of the channel's frame, sign and unit (``zero_start`` and ``minus`` are not
+    undone): ``flip * reference * unit / sign``.
+    """
+    flip, sign, unit_si = reference_conversion(spec, source=source)
+    return flip * (np.asarray(values, dtype=float) * unit_si / sign)

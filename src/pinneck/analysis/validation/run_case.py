@@ -46,8 +46,12 @@ def raw_curves(case: ValidationCase, channel: CaseChannel) -> list[RawCurve]:
                              quantity_row=int(t.get("quantity_row", 0))) for s in specimens]
 
 
-def reference_curve(case: ValidationCase, channel: CaseChannel) -> ReferenceCurve:
-    """The channel's reference on the rating's time base and window."""
+def reference_curve(case: ValidationCase, channel: CaseChannel, *, whole: bool = False
+                    ) -> ReferenceCurve:
+    """The channel's reference on the rating's time base and window.
+
+    With ``whole``, on the case's whole ``window_ms`` (a ``window = "peak"`` not applied).
+    """
     t = case.table
     curves = raw_curves(case, channel)
     kind = str(channel.spec.get("reference_kind", case.reference_kind))
@@ -57,7 +61,7 @@ def reference_curve(case: ValidationCase, channel: CaseChannel) -> ReferenceCurv
         w1 = min(float(np.max(c.time_ms)) for c in curves)
     grid = np.arange(float(w0), float(w1) + 0.5 * dt, dt)
     ref = reduce(kind, curves, grid, str(case.path))
-    if t.get("window", "fixed") == "peak":  # 0 to peak_factor x the time of the peak
+    if t.get("window", "fixed") == "peak" and not whole:  # 0 to peak_factor x the time of the peak
         t_peak = float(ref.time_s[int(np.argmax(np.abs(ref.values)))]) * 1e3
         end = max(float(t.get("peak_factor", 1.2)) * t_peak, float(w0) + 10 * dt)
         ref = reduce(kind, curves, grid[grid <= end + 1e-9], str(case.path))
@@ -67,12 +71,30 @@ def reference_curve(case: ValidationCase, channel: CaseChannel) -> ReferenceCurv
 def rate_channel(case: ValidationCase, channel: CaseChannel, result: Result
                  ) -> tuple[dict[str, Any], ReferenceCurve, np.ndarray]:
     """Rate one channel; returns its rating row, the reference and the model on its base."""
-    ref = reference_curve(case, channel)
     signal = model_signal(result, channel.spec, source=str(case.path))
-    if ref.time_s[-1] > result.time_s[-1] + 1e-9:
-        raise InputError(case.path, "integration.t_end", float(result.time_s[-1]),
+    return rate_signal(case, channel, result.time_s, signal, key="integration.t_end")
+
+
+def rate_signal(case: ValidationCase, channel: CaseChannel, time_s: np.ndarray,
+                signal: np.ndarray, *, key: str = "time_s"
+                ) -> tuple[dict[str, Any], ReferenceCurve, np.ndarray]:
+    """Rate one signal already in the reference's frame and unit (any model's output).
+
+    Args:
+        case: The case.
+        channel: The rated channel.
+        time_s: The signal's times [s], increasing, shape (N,).
+        signal: The signal, in the channel's frame, sign and unit, shape (N,).
+        key: What to name when the signal ends before the rating window.
+
+    Returns:
+        The rating row, the reference and the signal on the reference's time base.
+    """
+    ref = reference_curve(case, channel)
+    if ref.time_s[-1] > time_s[-1] + 1e-9:
+        raise InputError(case.path, key, float(time_s[-1]),
                          f"at least the rating window's end, {ref.time_s[-1]:.4g} s")
-    model = np.interp(ref.time_s, result.time_s, signal)
+    model = np.interp(ref.time_s, time_s, signal)
     r = rate(ref.time_s, ref.values, model)
     row: dict[str, Any] = {"group": channel.group, **asdict(r),
                            "reference_kind": channel.spec.get("reference_kind",
