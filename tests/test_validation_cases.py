@@ -22,13 +22,14 @@ from pinneck.analysis.validation.case import bundled_cases, load_case
 from pinneck.analysis.validation.derived import base_load, model_signal
 from pinneck.analysis.validation.rating import CaseRating, read_case_rating
 from pinneck.analysis.validation.reference import RawCurve, reduce
-from pinneck.analysis.validation.run_case import rate_case
+from pinneck.analysis.validation.run_case import case_scenario, rate_case
 from pinneck.apps.commands import validate as validate_cmd
 from pinneck.exceptions import InputError
 from pinneck.io.records import SCHEMA
 from pinneck.io.results import Result
 from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 from pinneck.physics.scenario import load_scenario
+from references import needs_core
 
 CASES = Path(str(files("pinneck") / "data" / "cases"))
 SHIPPED = json.loads((CASES / "ratings.json").read_text())
@@ -205,3 +206,19 @@ def test_validate_cli_writes_ratings_figures_and_page(tmp_path):
 def test_validate_cli_needs_cases(tmp_path):
     with pytest.raises(InputError, match="case files, or --all"):
         _validate(["--out", str(tmp_path)])
+
+
+@needs_core
+def test_another_direction_is_the_same_pulse_turned():
+    """kang2018_oblique is kang2018_side with the pulse turned 45 deg (issue 15: a case in another
+    direction is the same file with its excitation changed): the torso's acceleration is the
+    side's, times 0.7071 along -X and along -Y (the SAFER catalogue's BC_oblique.key)."""
+    side = case_scenario(load_case(CASES / "kang2018_side.toml")).run()
+    oblique = case_scenario(load_case(CASES / "kang2018_oblique.toml")).run()
+    t = np.linspace(0.0, 0.19, 200)
+    a_side = np.interp(t, side.time_s, side["torso.acc.y"])
+    assert np.max(np.abs(np.interp(t, side.time_s, side["torso.acc.x"]))) < 1e-9
+    assert np.max(np.abs(a_side)) > 10 * STANDARD_GRAVITY  # the 11.5 g pulse
+    for axis in ("x", "y"):
+        a = np.interp(t, oblique.time_s, oblique[f"torso.acc.{axis}"])
+        np.testing.assert_allclose(a, 0.7071 * a_side, atol=1e-6 * STANDARD_GRAVITY)

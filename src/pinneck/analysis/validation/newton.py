@@ -20,6 +20,11 @@ inside every band allows: where it is not zero, no motion inside the bands obeys
 
 The same check on a run of the model (``result``) is the positive control: it reads the
 model's own channels through the same case mapping and must give the model's neck.
+
+The head is turned by its one rotation about the other horizontal axis: exact for planar
+motion (the frontal case: 4e-9 g on the model), close for a lateral one (0.13 g, lateral
+bending couples some twist), not for 3-D motion (the oblique case: 2.4-3.4 g off on the
+model), where the references do not say how their three angles were formed.
 """
 
 from __future__ import annotations
