@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
+from pinneck.analysis.signals import cumulative_trapezoid
 from pinneck.analysis.validation.case import CaseChannel, ValidationCase
 from pinneck.analysis.validation.derived import model_signal, reference_to_model
 from pinneck.exceptions import InputError
@@ -114,7 +115,7 @@ class NewtonCheck:
         i, j = best
         if j == i:
             return (float(self.time_s[i]), float(self.time_s[i]), 0.0)
-        impulse = float(np.trapezoid(f[i:j + 1], self.time_s[i:j + 1]))
+        impulse = float(cumulative_trapezoid(f[i:j + 1], self.time_s[i:j + 1])[-1])
         return (float(self.time_s[i]), float(self.time_s[j]), impulse)
 
 
