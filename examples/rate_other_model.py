@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from pinneck.analysis.validation.case import load_case
-from pinneck.analysis.validation.run_case import case_scenario, rate_channel, rate_signal
+from pinneck.analysis.validation.run_case import rate_case, rate_signal
 from pinneck.io.fileio import atomic_write_text
 
 DATA = files("pinneck") / "data"
@@ -63,13 +63,6 @@ def rate_curves(case_path: Path, curves_path: Path, columns: dict[str, str]
     return rows
 
 
-def own_rows(case_path: Path) -> dict[str, dict]:
-    """pinneck's rating rows of the case (the shipped set)."""
-    case = load_case(case_path)
-    result = case_scenario(case).run()
-    return {ch.label: rate_channel(case, ch, result)[0] for ch in case.channels}
-
-
 def table(other: dict[str, dict], own: dict[str, dict], name: str) -> str:
     """Markdown: each channel's rating and time inside, the other model's and pinneck's."""
     lines = [f"| channel | {name}: ISO 18571 | {name}: inside | pinneck: ISO 18571 | "
@@ -107,7 +100,7 @@ def main(argv: list[str] | None = None) -> None:
             raise SystemExit(f"--column {item!r}: write LABEL=NAME (e.g. Fx=force_x)")
         columns[label] = name
     name = args.name or ("SAFER HBM v11" if bundled else curves.stem)
-    text = table(rate_curves(case_path, curves, columns), own_rows(case_path), name)
+    text = table(rate_curves(case_path, curves, columns), rate_case(load_case(case_path)), name)
     print(text)
     if bundled:
         out = args.docs / "other_model_kang2018_front.md"

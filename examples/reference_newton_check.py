@@ -28,7 +28,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pinneck.analysis.validation.case import load_case  # noqa: E402
-from pinneck.analysis.validation.newton import NewtonCheck, newton_check  # noqa: E402
+from pinneck.analysis.validation.newton import (  # noqa: E402
+    NECK_BODIES,
+    NewtonCheck,
+    head_and_neck_masses,
+    newton_check,
+)
 from pinneck.analysis.validation.run_case import case_scenario, reference_curve  # noqa: E402
 from pinneck.io.fileio import atomic_write_text  # noqa: E402
 from pinneck.occupant.model import load_model  # noqa: E402
@@ -55,9 +60,8 @@ def check_case(path: Path) -> tuple[NewtonCheck, NewtonCheck, np.ndarray, float,
     axis = sled_axis(case)
     scenario = case_scenario(case)
     model = load_model(scenario.raw.get("model", {}).get("urdf", "head_neck"))
-    neck = [b for b in model.bodies if b.name.startswith("c")]
-    m_head = next(b.mass for b in model.bodies if b.name == "head")
-    m_neck = sum(b.mass for b in neck)
+    neck = [b for b in model.bodies if b.name in NECK_BODIES]
+    m_head, m_neck = head_and_neck_masses(model)
     result = scenario.run()
     ref = newton_check(case, axis=axis, head_mass_kg=m_head, neck_mass_kg=m_neck)
     own = newton_check(case, axis=axis, head_mass_kg=m_head, neck_mass_kg=m_neck,

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from pinneck.analysis.validation.case import load_case
-from pinneck.analysis.validation.newton import newton_check
+from pinneck.analysis.validation.newton import NECK_BODIES, head_and_neck_masses, newton_check
 from pinneck.analysis.validation.run_case import case_scenario
 from pinneck.exceptions import InputError
 from pinneck.occupant.seed_tables import STANDARD_GRAVITY
@@ -26,9 +26,15 @@ AXIS = {"kang2018_front": "x", "kang2018_side": "y"}
 
 def masses(model) -> tuple[float, float, list[str]]:
     """Head mass, neck mass [kg] and the neck's bodies of the bundled model."""
-    neck = [b for b in model.bodies if b.name.startswith("c")]
-    head = next(b for b in model.bodies if b.name == "head")
-    return head.mass, sum(b.mass for b in neck), [b.name for b in neck]
+    return (*head_and_neck_masses(model), list(NECK_BODIES))
+
+
+def test_masses_are_the_bundled_models():
+    """Head 4.38 kg and seven vertebrae of 0.25 kg (urdf/head_neck.urdf), the check's masses."""
+    from pinneck.occupant.model import load_model
+
+    head, neck = head_and_neck_masses(load_model("head_neck"))
+    assert head == pytest.approx(4.38) and neck == pytest.approx(7 * 0.25)
 
 
 @pytest.fixture(scope="module")

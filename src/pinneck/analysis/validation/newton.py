@@ -44,9 +44,12 @@ from pinneck.occupant.seed_tables import STANDARD_GRAVITY
 
 if TYPE_CHECKING:  # pragma: no cover
     from pinneck.io.results import Result
+    from pinneck.occupant.model import NeckModel
 
 #: Rotation axis of the head for a base force along each horizontal axis (pinneck frame).
 ROTATION_AXIS = {"x": "y", "y": "x"}
+#: The bodies between the base and the head.
+NECK_BODIES: tuple[str, ...] = ("c1", "c2", "c3", "c4", "c5", "c6", "c7")
 #: Head rotations sampled across a rotation band, for the band's extreme head force.
 ROTATION_SAMPLES = 9
 
@@ -117,6 +120,13 @@ class NewtonCheck:
             return (float(self.time_s[i]), float(self.time_s[i]), 0.0)
         impulse = float(cumulative_trapezoid(f[i:j + 1], self.time_s[i:j + 1])[-1])
         return (float(self.time_s[i]), float(self.time_s[j]), impulse)
+
+
+def head_and_neck_masses(model: NeckModel) -> tuple[float, float]:
+    """The head's mass and the neck's (C1 to C7) of a model [kg]."""
+    head = sum(b.mass for b in model.bodies if b.name == "head")
+    neck = sum(b.mass for b in model.bodies if b.name in NECK_BODIES)
+    return head, neck
 
 
 def _find(case: ValidationCase, model: str, *, head_axes: bool = False) -> CaseChannel | None:
