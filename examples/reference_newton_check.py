@@ -36,16 +36,15 @@ from pinneck.analysis.validation.newton import (  # noqa: E402
 )
 from pinneck.analysis.validation.run_case import case_scenario, reference_curve  # noqa: E402
 from pinneck.io.fileio import atomic_write_text  # noqa: E402
-from pinneck.occupant.model import load_model  # noqa: E402
 from pinneck.occupant.seed_tables import STANDARD_GRAVITY  # noqa: E402
 
 CASES = files("pinneck") / "data" / "cases"
 DEFAULT = (CASES / "kang2018_front.toml", CASES / "kang2018_side.toml")
 
 
-def sled_axis(case) -> str:
+def sled_axis(case, scenario) -> str:
     """The case's excited horizontal axis (x or y)."""
-    raw = case_scenario(case).raw.get("excitation", {})
+    raw = scenario.raw.get("excitation", {})
     for axis in ("x", "y"):
         if raw.get(axis, {}).get("kind", "none") != "none":
             return axis
@@ -57,9 +56,9 @@ def check_case(path: Path) -> tuple[NewtonCheck, NewtonCheck, np.ndarray, float,
     """The reference's check, the model run's, the model's neck [g], the rating window's end
     [s], and the model's neck and sled speed changes over the reference's worst span [m/s]."""
     case = load_case(path)
-    axis = sled_axis(case)
     scenario = case_scenario(case)
-    model = load_model(scenario.raw.get("model", {}).get("urdf", "head_neck"))
+    axis = sled_axis(case, scenario)
+    model = scenario.model
     neck = [b for b in model.bodies if b.name in NECK_BODIES]
     m_head, m_neck = head_and_neck_masses(model)
     result = scenario.run()
