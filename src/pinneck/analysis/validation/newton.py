@@ -190,7 +190,7 @@ def newton_check(case: ValidationCase, *, axis: str, head_mass_kg: float,
             mid[key] = reference_to_model(np.interp(t, result.time_s, own), ch.spec, source=src)
             band[key] = None
             continue
-        ref = reference_curve(case, ch, whole=True)
+        ref = base_ref if key == "base" else reference_curve(case, ch, whole=True)
         mid[key] = reference_to_model(np.interp(t, ref.time_s, ref.values), ch.spec, source=src)
         if ref.lower is None or ref.upper is None:
             band[key] = None
